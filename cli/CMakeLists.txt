@@ -1,6 +1,7 @@
 # The `dodge` command-line tool: commands live in a library so tests can drive them in-process.
 add_library(dodge_cli
   src/cli.cpp
+  src/mission_command.cpp
   src/plan_command.cpp
   src/scenario.cpp
   src/terrain_command.cpp

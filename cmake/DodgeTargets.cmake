@@ -1,6 +1,11 @@
 # Warnings for dodge's own targets (third-party headers stay quiet as SYSTEM includes).
 function(dodge_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+  # GCC 12 at -O3 reports -Wrestrict inside libstdc++ for plain "a" + std::to_string(x) chains
+  # (GCC bug 105329); the warning is about the library's inlined code, not ours.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(DODGE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -8,6 +8,7 @@ configure_file(src/map/default_map.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_ma
 add_library(dodge_common
   ${CMAKE_CURRENT_BINARY_DIR}/default_map.cpp
   src/config/mission.cpp
+  src/core/args.cpp
   src/core/rng.cpp
   src/core/yaml_support.cpp
   src/map/cell_grid.cpp

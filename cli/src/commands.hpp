@@ -10,6 +10,7 @@ namespace dodge::cli::detail {
 
 int planCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int trainCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int missionCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int terrainCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace dodge::cli::detail

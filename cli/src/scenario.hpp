@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "args.hpp"
+#include "dodge/core/args.hpp"
 #include "dodge/map/cell_grid.hpp"
 
 namespace dodge::cli::detail {

@@ -2,7 +2,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "args.hpp"
+#include "dodge/core/args.hpp"
 #include "commands.hpp"
 #include "dodge/core/error.hpp"
 #include "dodge/io/plan_json.hpp"
@@ -31,16 +31,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-double parseResolution(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v > 0.0) return v;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("dodge terrain: --resolution: expected a positive number of metres, found '" + text + "'");
-}
-
 }  // namespace
 
 int terrainCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
@@ -55,7 +45,7 @@ int terrainCommand(const std::vector<std::string>& argv, std::ostream& out, std:
   if (!path) throw UsageError("dodge terrain: --out FILE is required");
   map::TerrainSpec spec = map::parseTerrainSpec(*spec_text);
   spec.robots = static_cast<int>(args.integer("--robots", 0, 10000, 0));
-  spec.resolution = parseResolution(args.valueOr("--resolution", "0.5"));
+  spec.resolution = args.positive("--resolution", 0.5);
   const map::Terrain t = map::generateTerrain(spec);
 
   std::vector<map::RobotStart> starts;

@@ -4,7 +4,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "args.hpp"
+#include "dodge/core/args.hpp"
 #include "commands.hpp"
 #include "dodge/cli/cli.hpp"
 #include "dodge/core/error.hpp"
@@ -40,19 +40,6 @@ constexpr const char* kTrainHelp =
     "  --no-hg               ablation: no heuristic guidance\n"
     "  --export FILE         also copy the final policy to FILE\n"
     "  --help                this text\n";
-
-double number(const Args& args, const std::string& name, double fallback, double lo, double hi) {
-  const auto v = args.value(name);
-  if (!v) return fallback;
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(*v, &used);
-    if (used == v->size() && x >= lo && x <= hi) return x;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("dodge train: " + name + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                   "], found '" + *v + "'");
-}
 
 std::vector<int> sizes(const std::string& text) {
   std::vector<int> out;
@@ -94,13 +81,13 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   train::TrainOptions o;
   o.out_dir = args.valueOr("--out", "train-out");
   o.episodes = args.integer("--episodes", 1, 1LL << 40, o.episodes);
-  o.max_seconds = number(args, "--seconds", 0, 0, 1e9);
+  o.max_seconds = args.number("--seconds", 0, 1e9, 0);
   o.seed = static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1));
   o.threads = static_cast<int>(args.integer("--threads", 1, 256, 0));
   o.batch = static_cast<int>(args.integer("--batch", 1, 100000, o.batch));
-  o.learning_rate = number(args, "--lr", o.learning_rate, 0, 1);
-  o.beta = number(args, "--beta", o.beta, 0, 1);
-  o.advance_threshold = number(args, "--threshold", o.advance_threshold, 0, 1);
+  o.learning_rate = args.number("--lr", 0, 1, o.learning_rate);
+  o.beta = args.number("--beta", 0, 1, o.beta);
+  o.advance_threshold = args.number("--threshold", 0, 1, o.advance_threshold);
   o.min_robots = static_cast<int>(args.integer("--min-robots", 1, 20, o.min_robots));
   o.max_robots = static_cast<int>(args.integer("--max-robots", 1, 20, o.max_robots));
   o.stage_episodes = args.integer("--stage-episodes", 0, 1LL << 40, o.stage_episodes);

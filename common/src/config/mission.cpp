@@ -6,10 +6,12 @@
 #include <array>
 #include <bit>
 #include <fstream>
+#include <iomanip>
 #include <iterator>
 #include <limits>
 #include <map>
 #include <span>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -424,6 +426,57 @@ std::uint64_t missionHash(const Mission& mission) {
   h.text("replan");
   h.text(toString(mission.replan.participants));
   return h.value();
+}
+
+namespace {
+
+// A double-quoted YAML scalar: paths may hold ':' or '#'.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Shortest text that reads back as the same double.
+std::string exactNumber(double value) {
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << value;
+    if (std::stod(out.str()) == value) return out.str();
+  }
+  std::ostringstream out;
+  out << std::setprecision(17) << value;
+  return out.str();
+}
+
+}  // namespace
+
+std::string formatMission(const Mission& mission) {
+  std::ostringstream out;
+  out << "# A dodge mission file (documented in configs/missions/yard-4.yaml).\n";
+  out << "map:\n";
+  if (mission.terrain) {
+    out << "  terrain: {rows: " << mission.terrain->rows << ", cols: " << mission.terrain->cols
+        << ", seed: " << mission.terrain->seed << "}\n";
+  } else {
+    out << "  file: " << quoted(fs::absolute(mission.map_file).lexically_normal().generic_string()) << "\n";
+  }
+  out << "robots:\n";
+  for (const map::RobotStart& r : mission.robots) {
+    out << "  - {id: " << r.id << ", start: {cell: [" << r.cell.row << ", " << r.cell.col << "]}}\n";
+  }
+  out << "policy: " << quoted(fs::absolute(mission.policy).lexically_normal().generic_string()) << "\n";
+  out << "planning: {lookahead: " << mission.planning.lookahead << ", gamma: " << exactNumber(mission.planning.gamma)
+      << ", greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed << "}\n";
+  out << "timing: {heartbeat_period_ms: " << mission.timing.heartbeat_period_ms
+      << ", dead_after_ms: " << mission.timing.dead_after_ms << ", start_timeout_s: " << mission.timing.start_timeout_s
+      << "}\n";
+  out << "execution: {speed_cells_per_s: " << exactNumber(mission.execution.speed_cells_per_s) << "}\n";
+  out << "replan: {participants: " << toString(mission.replan.participants) << "}\n";
+  return out.str();
 }
 
 const map::RobotStart* findRobot(const Mission& mission, int id) {

@@ -68,10 +68,15 @@ std::string planToSvg(const PlanRecord& r) {
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   const auto& m = r.metrics;
   char title[256];
-  std::snprintf(title, sizeof title, "%s: %d robots, ratio %.3f, overlap %.2f%%, %s, %.3f s", r.planner.c_str(),
-                m.robots, m.ratio, 100.0 * m.overlap_rate, m.full_coverage ? "full coverage" : "INCOMPLETE",
-                m.plan_seconds);
-  svg << "<text x=\"4\" y=\"19\" font-size=\"15\">" << escapeXml(title) << "</text>\n";
+  std::snprintf(title, sizeof title, "%s: %d robots, ratio %.3f, overlap %.2f%%, %s", r.planner.c_str(), m.robots,
+                m.ratio, 100.0 * m.overlap_rate, m.full_coverage ? "full coverage" : "INCOMPLETE");
+  std::string heading = title;
+  // A plan that was not timed here (the monitor's report) has no time to show.
+  if (m.plan_seconds > 0.0) {
+    std::snprintf(title, sizeof title, ", %.3f s", m.plan_seconds);
+    heading += title;
+  }
+  svg << "<text x=\"4\" y=\"19\" font-size=\"15\">" << escapeXml(heading) << "</text>\n";
   svg << "<g transform=\"translate(0," << header << ")\">\n<g shape-rendering=\"crispEdges\">\n";
   for (map::CellId id = 0; id < g.size(); ++id) {
     const map::Cell c = g.cell(id);

@@ -89,6 +89,23 @@ TEST(MissionTest, YardExampleLoads) {
   EXPECT_EQ(mission.replan.participants, ReplanParticipants::neighbours);
 }
 
+// formatMission writes a mission that reads back as the same mission, from any folder.
+TEST(MissionTest, FormattedMissionReadsBackWithTheSameHash) {
+  TempDir dir;
+  for (const char* name : {"missions/yard-4.yaml", "missions/terrain-8.yaml"}) {
+    Mission mission = loadMission(configPath(name));
+    mission.planning.gamma = 0.3;  // a value with no short binary form
+    mission.execution.speed_cells_per_s = 123.456;
+    const std::string text = formatMission(mission);
+    const Mission back = parseMission(text, "formatted.yaml", dir.path());
+    EXPECT_EQ(missionHash(back), missionHash(mission)) << name << ":\n" << text;
+    EXPECT_EQ(back.robots.size(), mission.robots.size());
+    EXPECT_EQ(back.planning.gamma, 0.3);
+    EXPECT_EQ(back.execution.speed_cells_per_s, 123.456);
+    EXPECT_EQ(back.replan.participants, mission.replan.participants);
+  }
+}
+
 TEST(MissionTest, YardExampleCommentsPoseIsRobotOnesCell) {
   const Mission mission = loadMission(configPath("missions/yard-4.yaml"));
   EXPECT_EQ(mission.grid.cellAt({27.5, 16.5}), (map::Cell{3, 27}));

@@ -106,6 +106,11 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
 // error names it.
 std::uint64_t missionHash(const Mission& mission);
 
+// The mission as a self-contained YAML file: every option written out, the map file and the
+// policy as absolute paths, starts as cells. parseMission of it gives a mission with the same
+// missionHash (tests and tools write missions with it; `dodge mission` prints one).
+std::string formatMission(const Mission& mission);
+
 // The robot with `id`, or nullptr when the mission has none.
 const map::RobotStart* findRobot(const Mission& mission, int id);
 

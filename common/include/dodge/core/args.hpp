@@ -1,5 +1,5 @@
 #pragma once
-// A small option parser: `--name value` and `--flag`, each option known in advance, so a typo
+// A small option parser for the command-line tools (dodge, dodge-agent, dodge-monitor): `--name value` and `--flag`, each option known in advance, so a typo
 // is an error that names it instead of being silently ignored.
 
 #include <map>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace dodge::cli::detail {
+namespace dodge {
 
 class Args {
  public:
@@ -21,6 +21,10 @@ class Args {
   std::string valueOr(const std::string& name, const std::string& fallback) const;
   // Throws UsageError "--robots: expected an integer in [lo, hi], found 'x'".
   long long integer(const std::string& name, long long lo, long long hi, long long fallback) const;
+  // Throws UsageError "--lr: expected a number in [lo, hi], found 'x'".
+  double number(const std::string& name, double lo, double hi, double fallback) const;
+  // Throws UsageError "--speed: expected a positive number, found 'x'".
+  double positive(const std::string& name, double fallback) const;
 
  private:
   std::string command_;
@@ -28,4 +32,4 @@ class Args {
   std::set<std::string> flags_;
 };
 
-}  // namespace dodge::cli::detail
+}  // namespace dodge

@@ -1,0 +1,59 @@
+// dodge mission: write a mission file derived from another one (more or fewer robots with
+// seeded starts, another driving speed), e.g. for deploy/launch-local.sh N.
+#include <ostream>
+
+#include "commands.hpp"
+#include "dodge/config/mission.hpp"
+#include "dodge/core/args.hpp"
+#include "dodge/core/error.hpp"
+#include "dodge/core/rng.hpp"
+#include "dodge/io/plan_json.hpp"
+#include "dodge/map/terrain.hpp"
+
+namespace dodge::cli::detail {
+namespace {
+
+constexpr const char* kMissionHelp =
+    "usage: dodge mission --base FILE [--robots N] [--seed S] [--speed X] [--out FILE]\n"
+    "\n"
+    "Writes a mission that keeps the base mission's map, policy and options, with every option\n"
+    "spelled out and paths made absolute (so the file can be copied to each robot).\n"
+    "\n"
+    "options:\n"
+    "  --base FILE    the mission to start from, e.g. configs/missions/yard-4.yaml\n"
+    "  --robots N     replace the robots by N (1..20) with ids 0..N-1 and distinct start cells\n"
+    "                 drawn at random on the map, seeded by --seed\n"
+    "  --seed S       seed of the drawn starts (default 1); the same seed, the same starts\n"
+    "  --speed X      execution.speed_cells_per_s: mini-cells per second of simulated driving\n"
+    "  --out FILE     where to write it (default: standard output)\n"
+    "  --help         this text\n";
+
+}  // namespace
+
+int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
+  const Args args("dodge mission", argv, {"--base", "--robots", "--seed", "--speed", "--out"}, {"--help"});
+  if (args.has("--help")) {
+    out << kMissionHelp;
+    return 0;
+  }
+  const auto base = args.value("--base");
+  if (!base) throw UsageError("dodge mission: --base FILE is required\nhint: dodge mission --help");
+  config::Mission mission = config::loadMission(*base);
+  if (args.value("--robots")) {
+    const int robots = static_cast<int>(args.integer("--robots", 1, 20, 4));
+    Rng rng(static_cast<std::uint64_t>(args.integer("--seed", 0, (1LL << 62), 1)));
+    const auto starts = map::drawStarts(mission.grid, robots, rng);
+    mission.robots.clear();
+    for (int k = 0; k < robots; ++k) mission.robots.push_back({k, mission.grid.cell(starts[static_cast<std::size_t>(k)])});
+  }
+  mission.execution.speed_cells_per_s = args.positive("--speed", mission.execution.speed_cells_per_s);
+  const std::string text = "# dodge mission --base " + *base + "\n" + config::formatMission(mission);
+  if (const auto path = args.value("--out")) {
+    io::writeTextFile(*path, text);
+  } else {
+    out << text;
+  }
+  return 0;
+}
+
+}  // namespace dodge::cli::detail
