@@ -34,6 +34,16 @@ add_subdirectory(idl)
 add_subdirectory(train)
 add_subdirectory(cli)
 add_subdirectory(agent)
+add_subdirectory(monitor)
+
+# `cmake --install build/release --prefix /usr/local` puts what a robot needs in place: the
+# three programs, the Fast DDS profiles where dodge-agent looks for its default
+# (<prefix>/share/dodge/dds/loopback.xml), the shipped policy and the systemd unit.
+include(GNUInstallDirs)
+install(TARGETS dodge dodge-agent dodge-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES configs/dds/loopback.xml configs/dds/lan.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/dodge/dds)
+install(FILES configs/policy/dodge.policy DESTINATION ${CMAKE_INSTALL_DATADIR}/dodge/policy)
+install(FILES deploy/dodge-agent@.service DESTINATION lib/systemd/system)
 
 if(DODGE_BUILD_TESTS)
   enable_testing()

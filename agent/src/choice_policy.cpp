@@ -14,12 +14,28 @@ int FirstCandidateChooser::choose(const policy::CoverageEnv& env, int robot) {
   return candidates_.empty() ? env.lazyNode() : candidates_.front();
 }
 
+namespace {
+
+policy::PolicyConfig withPlanning(policy::PolicyConfig config, const config::PlanningOptions& planning) {
+  config.lookahead = planning.lookahead;
+  config.gamma = planning.gamma;
+  return config;
+}
+
+}  // namespace
+
 PolicyChooser::PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded, const policy::CoverageEnv& env,
-                             int robot)
-    : loaded_(std::move(loaded)), robot_(robot), net_(loaded_->config) {
-  state_.reset(loaded_->config.d);
-  fed_.resize(loaded_->config.featureDim());
-  node_features_.resize(static_cast<std::size_t>(loaded_->config.featureDim()));
+                             int robot, const config::PlanningOptions& planning)
+    : loaded_(std::move(loaded)),
+      robot_(robot),
+      config_(withPlanning(loaded_->config, planning)),
+      greedy_(planning.greedy),
+      // Each robot samples from its own stream: the seed and its id, so a plan replays exactly.
+      rng_(planning.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(env.id(robot) + 1))),
+      net_(config_) {
+  state_.reset(config_.d);
+  fed_.resize(config_.featureDim());
+  node_features_.resize(static_cast<std::size_t>(config_.featureDim()));
   feed(env, env.start(robot));  // T_i^0: the initial node
 }
 
@@ -31,13 +47,14 @@ void PolicyChooser::feed(const policy::CoverageEnv& env, int node) {
 }
 
 int PolicyChooser::choose(const policy::CoverageEnv& env, int robot) {
-  policy::observe(env, robot, loaded_->config.use_hg, obs_);
+  policy::observe(env, robot, config_.use_hg, obs_);
   net_.forward(loaded_->params, obs_, state_.c);
   const auto p = net_.probs();
   const int lazy = obs_.lazyAction();
   // The forced-expansion rule of EpisodeRunner::play (deployment).
   const bool force = lazy_streak_ >= env.robots() && lazy > 0;
-  const int action = policy::pickAction<float>(p, lazy, force, policy::Decoding::kGreedy, nullptr);
+  const int action = policy::pickAction<float>(p, lazy, force, greedy_ ? policy::Decoding::kGreedy : policy::Decoding::kSample,
+                                               &rng_);
   return obs_.node(action, env.lazyNode());
 }
 

@@ -158,6 +158,7 @@ void Protocol::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
     peer.heard = true;
     peer.incarnation = message.incarnation;
     peer.last_heard = now;
+    peer.state = message.state;
   }
   drain();
 }
@@ -220,17 +221,42 @@ void Protocol::checkDigest(long long turn, std::uint64_t digest, std::uint32_t r
   }
 }
 
+void Protocol::setActivity(std::uint8_t heartbeat_state, std::uint32_t mini_cells_covered) {
+  activity_state_ = heartbeat_state;
+  mini_cells_covered_ = mini_cells_covered;
+}
+
+void Protocol::leave(Clock::time_point /*now*/) { publishBeat(heartbeat_state::kLeaving); }
+
+void Protocol::beatNow() {
+  publishBeat(state_ == ProtocolState::joining    ? heartbeat_state::kJoining
+              : state_ == ProtocolState::planning ? heartbeat_state::kPlanning
+                                                  : activity_state_);
+}
+
+std::vector<int> Protocol::unheardRobots() const {
+  std::vector<int> ids;
+  for (std::size_t k = 0; k < peers_.size(); ++k) {
+    if (!peers_[k].heard) ids.push_back(mission_->robots[k].id);
+  }
+  return ids;
+}
+
+void Protocol::publishBeat(std::uint8_t state) {
+  Heartbeat beat;
+  beat.robot_id = static_cast<std::uint32_t>(my_id_);
+  beat.incarnation = incarnation_;
+  beat.sequence_number = heartbeat_sequence_++;
+  beat.state = state;
+  beat.mission_hash = mission_hash_;
+  beat.epoch = 0;
+  beat.mini_cells_covered = mini_cells_covered_;
+  transport_->publish(beat);
+}
+
 void Protocol::tick(Clock::time_point now) {
   if (!beat_sent_ || now >= next_beat_) {
-    Heartbeat beat;
-    beat.robot_id = static_cast<std::uint32_t>(my_id_);
-    beat.incarnation = incarnation_;
-    beat.sequence_number = heartbeat_sequence_++;
-    // Planned is still "planning" on the wire until the executor takes over and says executing.
-    beat.state = state_ == ProtocolState::joining ? heartbeat_state::kJoining : heartbeat_state::kPlanning;
-    beat.mission_hash = mission_hash_;
-    beat.epoch = 0;
-    transport_->publish(beat);
+    beatNow();
     next_beat_ = (beat_sent_ ? next_beat_ : now) + std::chrono::milliseconds(mission_->timing.heartbeat_period_ms);
     if (next_beat_ <= now) next_beat_ = now + std::chrono::milliseconds(mission_->timing.heartbeat_period_ms);
     beat_sent_ = true;

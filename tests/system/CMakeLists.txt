@@ -12,3 +12,17 @@ dodge_set_warnings(dds_smoke_test)
 gtest_discover_tests(dds_smoke_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS system
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
+
+# Whole fleets: dodge-monitor and dodge-agent processes, a DDS domain per test.
+add_executable(fleet_test fleet_test.cpp)
+target_link_libraries(fleet_test PRIVATE dodge::common GTest::gtest GTest::gtest_main)
+target_include_directories(fleet_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(fleet_test PRIVATE
+  DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+  DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>"
+  DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>")
+add_dependencies(fleet_test dodge-agent dodge-monitor)
+dodge_set_warnings(fleet_test)
+gtest_discover_tests(fleet_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120 LABELS system
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")

@@ -13,37 +13,14 @@
 #include "dodge/policy/episode.hpp"
 #include "dodge/policy/policy_file.hpp"
 #include "untrained_policy.hpp"
+#include "small_mission.hpp"
 
 namespace dodge::agent {
 namespace {
 
 constexpr int kRobots = 4;
 
-// An 8x8 generated terrain with four robots (ids 0..3) near its corners.
-config::Mission smallMission() {
-  map::TerrainSpec spec;
-  spec.rows = 8;
-  spec.cols = 8;
-  spec.seed = 3;
-  const map::CellGrid grid = map::generateTerrain(spec).grid;
-  const auto freeNear = [&](int row, int col, int dr, int dc) {
-    for (int k = 0; k < 8; ++k) {
-      for (int j = 0; j <= k; ++j) {
-        const map::Cell c{row + dr * j, col + dc * (k - j)};
-        if (grid.isFree(grid.id(c))) return c;
-      }
-    }
-    throw std::runtime_error("no free cell");
-  };
-  const map::Cell corners[kRobots] = {freeNear(0, 0, 1, 1), freeNear(0, 7, 1, -1), freeNear(7, 0, -1, 1),
-                                      freeNear(7, 7, -1, -1)};
-  std::string yaml = "map:\n  terrain: {rows: 8, cols: 8, seed: 3}\nrobots:\n";
-  for (int k = 0; k < kRobots; ++k) {
-    yaml += "  - id: " + std::to_string(k) + "\n    start: {cell: [" + std::to_string(corners[k].row) + ", " +
-            std::to_string(corners[k].col) + "]}\n";
-  }
-  return config::parseMission(yaml, "small-mission.yaml", std::filesystem::temp_directory_path());
-}
+using testing_support::smallMission;
 
 using ChooserFactory = std::function<std::unique_ptr<ChoicePolicy>(const config::Mission&, int index)>;
 
@@ -162,9 +139,13 @@ struct Recorder final : Transport {
   void publish(const Heartbeat& m) override { beats.push_back(m); }
   void publish(const NodeChoice& m) override { choices.push_back(m); }
   void publish(const ReplicaDigest& m) override { digests.push_back(m); }
+  void publish(const Plan& m) override { plans.push_back(m); }
+  void publish(const Progress& m) override { progress.push_back(m); }
   std::vector<Heartbeat> beats;
   std::vector<NodeChoice> choices;
   std::vector<ReplicaDigest> digests;
+  std::vector<Plan> plans;
+  std::vector<Progress> progress;
 };
 
 TEST(Protocol, BadMessagesAreCountedByReasonAndNeverTouchTheReplica) {

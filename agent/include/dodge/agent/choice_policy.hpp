@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include "dodge/config/mission.hpp"
+#include "dodge/core/rng.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/policy_file.hpp"
 #include "dodge/policy/policy_net.hpp"
@@ -42,7 +44,7 @@ class FirstCandidateChooser final : public ChoicePolicy {
   std::vector<int> candidates_;
 };
 
-// The trained DODGE policy, greedy, for one robot: keeps that robot's subarea-encoder LSTM
+// The trained DODGE policy for one robot: keeps that robot's subarea-encoder LSTM
 // (fed its start at construction, then its own choices only) and decides with PolicyNet. As in
 // EpisodeRunner::play (deployment), after a whole round of lazy choices with cells uncovered
 // the lazy node is masked out until someone expands, so planning always ends.
@@ -50,9 +52,12 @@ class PolicyChooser final : public ChoicePolicy {
  public:
   // `env` is the replica the chooser will be asked about (for the start's features); `robot`
   // is this robot's index in it.
-  PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded, const policy::CoverageEnv& env, int robot);
+  // `planning` (the mission's planning section) overrides the policy file's f and gamma of
+  // eq. (10); with greedy off, actions are sampled, seeded by planning.seed and the robot's id.
+  PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded, const policy::CoverageEnv& env, int robot,
+                const config::PlanningOptions& planning = {});
 
-  policy::EnvConfig envConfig() const override { return loaded_->config.envConfig(false); }
+  policy::EnvConfig envConfig() const override { return config_.envConfig(false); }
   int choose(const policy::CoverageEnv& env, int robot) override;
   void observe(const policy::CoverageEnv& env, int robot, int node) override;
 
@@ -61,6 +66,9 @@ class PolicyChooser final : public ChoicePolicy {
 
   std::shared_ptr<const policy::LoadedPolicy> loaded_;
   int robot_;
+  policy::PolicyConfig config_;
+  bool greedy_;
+  Rng rng_;
   policy::PolicyNet<float> net_;
   policy::Observation<float> obs_;
   policy::LstmState<float> state_, next_;

@@ -6,11 +6,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <variant>
 #include <vector>
 
 #include "dodge/agent/protocol.hpp"
+#include "dodge/agent/robot.hpp"
 #include "dodge/agent/transport.hpp"
 #include "dodge/core/rng.hpp"
 
@@ -24,7 +26,8 @@ struct BusOptions {
 
 class MemoryBus {
  public:
-  using Message = std::variant<Heartbeat, NodeChoice, ReplicaDigest>;
+  using Message = agent::Message;
+  using Handler = std::function<void(const Message&, Clock::time_point)>;
 
   explicit MemoryBus(int endpoints, BusOptions options = {});
   ~MemoryBus();
@@ -35,7 +38,10 @@ class MemoryBus {
   // Endpoint k's transport, to construct robot k's protocol with.
   Transport& endpoint(int k);
   // Who receives what is queued for endpoint k; an endpoint without one discards its messages.
+  // A protocol gets heartbeats, choices and digests (Plan and Progress are not its business).
   void attach(int k, Protocol& protocol);
+  void attach(int k, Robot& robot);
+  void attach(int k, Handler handler);
 
   // Delivers what is queued now (messages published meanwhile wait for the next call), endpoint
   // by endpoint in index order, each batch in publication order unless reordered. Returns the
@@ -53,7 +59,7 @@ class MemoryBus {
   BusOptions options_;
   Rng rng_;
   std::vector<std::unique_ptr<Endpoint>> endpoints_;
-  std::vector<Protocol*> receivers_;
+  std::vector<Handler> receivers_;
   std::vector<std::vector<Message>> queues_;
   std::size_t published_ = 0;
 };

@@ -1,9 +1,11 @@
 #pragma once
 // Plain mirrors of the idl/dodge.idl messages the planning protocol exchanges, field for field
-// with the IDL's names and types, so the protocol needs no DDS headers. The DDS adaptor copies
-// between these and the generated types; Plan and Progress join when the executor does.
+// with the IDL's names and types, so the protocol, the executor and the monitor's fleet view need
+// no DDS headers. The DDS adaptor (dds_node.hpp) copies between these and the generated types.
 
 #include <cstdint>
+#include <variant>
+#include <vector>
 
 namespace dodge::agent {
 
@@ -51,5 +53,55 @@ struct ReplicaDigest {
   std::uint64_t digest = 0;
   friend bool operator==(const ReplicaDigest&, const ReplicaDigest&) = default;
 };
+
+// A mini-cell by row and column in the mission grid's mini-cell grid (2x2 per cell).
+struct MiniCell {
+  std::int32_t row = 0;
+  std::int32_t col = 0;
+  friend bool operator==(const MiniCell&, const MiniCell&) = default;
+};
+
+// A robot's result of epoch `epoch`: its subarea and STC route, and the digest of the whole
+// replica it planned on (replicaDigest), so that the monitor sees whether every robot planned on
+// the same partition.
+struct Plan {
+  std::uint64_t mission_hash = 0;
+  std::uint32_t epoch = 0;
+  std::uint32_t robot_id = 0;
+  std::vector<std::int32_t> subarea_cells;  // cell indices, ascending
+  std::vector<MiniCell> route;              // mini-cells in driving order, starting at the start
+  std::uint64_t replica_digest = 0;
+  friend bool operator==(const Plan&, const Plan&) = default;
+};
+
+// Where a robot is along the route of its Plan of the same epoch.
+struct Progress {
+  std::uint64_t mission_hash = 0;
+  std::uint32_t epoch = 0;
+  std::uint32_t robot_id = 0;
+  std::uint32_t mini_cells_covered = 0;  // route[0 .. mini_cells_covered) are driven
+  MiniCell current;                      // route[mini_cells_covered - 1]
+  friend bool operator==(const Progress&, const Progress&) = default;
+};
+
+// The monitor's summary of the fleet; the per-robot vectors are parallel (index i is robot
+// robot_ids[i]).
+struct CoverageState {
+  std::uint64_t mission_hash = 0;
+  std::uint32_t epoch = 0;
+  std::vector<std::uint32_t> robot_ids;
+  std::vector<bool> alive;
+  std::vector<std::uint8_t> state;
+  std::vector<std::uint32_t> cells;
+  std::vector<std::uint32_t> mini_cells_covered;
+  double coverage_fraction = 0.0;
+  std::uint32_t overlap = 0;
+  double ratio = 0.0;
+  bool replicas_agree = false;
+  friend bool operator==(const CoverageState&, const CoverageState&) = default;
+};
+
+// Any message a robot receives, as queued by a transport for the robot's one thread.
+using Message = std::variant<Heartbeat, NodeChoice, ReplicaDigest, Plan, Progress>;
 
 }  // namespace dodge::agent

@@ -78,6 +78,28 @@ class Protocol {
   // first tick) and makes this robot's choice when it is its turn.
   void tick(Clock::time_point now);
 
+  // What the next heartbeats say once planning has ended: the executor's state
+  // (heartbeat_state::kExecuting, kDone) and mini-cells covered.
+  void setActivity(std::uint8_t heartbeat_state, std::uint32_t mini_cells_covered);
+  // Publishes a heartbeat at once (between the periodic ones), e.g. when the activity changed.
+  void beatNow();
+  // Publishes one heartbeat with heartbeat_state::kLeaving at once: this robot stops (SIGTERM,
+  // end of mission) and peers need not wait for it.
+  void leave(Clock::time_point now);
+
+  // A peer as its heartbeats describe it (this robot's own entry: heard, its incarnation).
+  struct Peer {
+    bool heard = false;
+    std::uint64_t incarnation = 0;
+    Clock::time_point last_heard{};
+    std::uint8_t state = heartbeat_state::kJoining;  // Heartbeat.state of its latest beat
+  };
+  // By robot index (mission order).
+  const Peer& peer(int index) const { return peers_.at(static_cast<std::size_t>(index)); }
+  int myIndex() const { return my_index_; }
+  // Ids of the mission's robots not heard yet (while joining: whom the fleet waits for).
+  std::vector<int> unheardRobots() const;
+
   ProtocolState state() const { return state_; }
   int myId() const { return my_id_; }
   const policy::CoverageEnv& replica() const { return env_; }
@@ -93,11 +115,7 @@ class Protocol {
   void setLogSink(std::function<void(std::string_view)> sink) { log_ = std::move(sink); }
 
  private:
-  struct Peer {
-    bool heard = false;
-    std::uint64_t incarnation = 0;
-    Clock::time_point last_heard{};
-  };
+  void publishBeat(std::uint8_t state);
   // The turn a (round, robot index) pair is: (round - 1) * robots + index.
   long long turnOf(std::uint32_t round, int index) const;
   // Common checks of a choice or digest; returns the robot index or -1 (counted) when dropped.
@@ -135,6 +153,8 @@ class Protocol {
   std::array<std::uint64_t, kRejectionKinds> rejected_{};
   std::uint64_t digest_mismatches_ = 0;
   std::uint64_t heartbeat_sequence_ = 0;
+  std::uint8_t activity_state_ = heartbeat_state::kPlanning;  // once planned
+  std::uint32_t mini_cells_covered_ = 0;
   bool beat_sent_ = false;
   Clock::time_point next_beat_{};
   std::vector<int> candidates_;

@@ -1,5 +1,6 @@
 #pragma once
-// What the protocol state machine (protocol.hpp) sends through: one publish() per message type.
+// What the protocol state machine (protocol.hpp) and the executor (executor.hpp) send through:
+// one publish() per message type.
 // The DDS adaptor implements it with one DataWriter per topic (idl/README.md lists the topics and
 // their QoS); tests use the in-memory bus of memory_transport.hpp.
 //
@@ -37,6 +38,15 @@ class Transport {
   // same QoS as choices), so that peers and the monitor detect diverging replicas. Same
   // delivery expectations as NodeChoice; a lost digest loses one check, never the plan.
   virtual void publish(const ReplicaDigest& message) = 0;
+
+  // Sends this robot's subarea and route once planning has ended (topic rt/dodge/plans,
+  // reliable, transient local, the latest per writer), so that a monitor that starts later
+  // still gets it.
+  virtual void publish(const Plan& message) = 0;
+
+  // Sends how far along its route this robot is (topic rt/dodge/progress, reliable, latest
+  // per writer): a reader may skip intermediate values, never the last one.
+  virtual void publish(const Progress& message) = 0;
 
  protected:
   Transport() = default;

@@ -1,0 +1,47 @@
+#pragma once
+// `dodge-agent`: one robot's daemon. It reads the mission file every robot shares, joins the
+// fleet over DDS (DdsNode), plans its subarea with the others (Robot: the protocol, then the
+// executor), writes its route in world coordinates, drives it in simulation publishing
+// progress, and stays until the fleet has settled. Everything runs on one thread; DDS threads
+// only queue received samples.
+
+#include <atomic>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dodge::agent {
+
+// Exit statuses of dodge-agent (also in its --help).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;          // bad mission, policy, profile; DDS set-up failed
+inline constexpr int kExitUsage = 2;          // bad command line
+inline constexpr int kExitStartTimeout = 3;   // not every robot of the mission was heard in time
+inline constexpr int kExitSignalBase = 128;   // + the signal that stopped it before it finished
+
+struct AgentOptions {
+  std::filesystem::path mission;
+  int id = -1;
+  int domain = 0;
+  std::optional<std::filesystem::path> dds_profile;
+  std::filesystem::path out_dir = "out";
+};
+
+extern const char* const kAgentUsage;
+
+// Parses the command line (without the program name). Returns nullopt for --help. Throws
+// dodge::UsageError naming the option.
+std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& args);
+
+// Runs the robot until the fleet has settled, the start-up timeout passes, or `stop_signal`
+// becomes non-zero (then it announces that it leaves and returns kExitSignalBase + signal).
+// Log lines go to `log`. Throws dodge::Error for bad input (caught by main).
+int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, std::ostream& log);
+
+// Where the loopback-only profile is: next to an installed binary (../share/dodge/dds/), else
+// in the source tree this was built from.
+std::filesystem::path defaultLoopbackProfile();
+
+}  // namespace dodge::agent

@@ -1,0 +1,87 @@
+#pragma once
+// The one class that adapts Fast DDS 2.9 to dodge: a DomainParticipant with a writer and a
+// reader per topic of idl/include/dodge/msg/topics.hpp, each with its named QoS profile from
+// configs/dds/*.xml. It implements Transport for the robot (publish copies a mirror struct of
+// messages.hpp into the generated type and writes it) and queues what its readers receive for
+// the owner's thread (wait()), so the protocol and the monitor never see DDS types or threads.
+// Samples written by this node itself are not queued.
+//
+// The participant takes the default participant QoS, i.e. the profile file named by
+// FASTRTPS_DEFAULT_PROFILES_FILE (the only variable Fast DDS 2.9 reads): selectDdsProfile()
+// sets it before the first participant exists.
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dodge/agent/messages.hpp"
+#include "dodge/agent/transport.hpp"
+#include "dodge/core/error.hpp"
+
+namespace dodge::agent {
+
+// DDS could not be set up (participant, topic or endpoint creation failed, profile missing).
+class DdsError : public Error {
+ public:
+  using Error::Error;
+};
+
+// Which profile file Fast DDS will read, and why.
+struct DdsProfileChoice {
+  std::filesystem::path file;
+  bool chosen_by_user = false;  // --dds-profile or FASTRTPS_DEFAULT_PROFILES_FILE
+};
+
+// Decides the profile file and exports FASTRTPS_DEFAULT_PROFILES_FILE accordingly: `requested`
+// (a --dds-profile option) if given, else the variable if already set, else the loopback-only
+// profile `loopback_default`. Throws DdsError naming the file when it does not exist. Must run
+// before the first participant is created in this process.
+DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
+                                  const std::filesystem::path& loopback_default);
+
+enum class DdsRole {
+  robot,    // writes heartbeats, choices, digests, plans, progress; reads all of them
+  monitor,  // writes coverage state; reads heartbeats, digests, plans, progress
+};
+
+class DdsNode final : public Transport {
+ public:
+  // Joins `domain` (0..232) as `name` (the participant name peers see). When the profile was
+  // not the user's choice, refuses (DdsError) a participant QoS that is not loopback-only, so
+  // that a missing or wrong profile never sends discovery multicast out of the machine.
+  DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile);
+  ~DdsNode() override;
+  DdsNode(const DdsNode&) = delete;
+  DdsNode& operator=(const DdsNode&) = delete;
+
+  void publish(const Heartbeat& message) override;
+  void publish(const NodeChoice& message) override;
+  void publish(const ReplicaDigest& message) override;
+  void publish(const Plan& message) override;
+  void publish(const Progress& message) override;
+  void publish(const CoverageState& message);
+
+  // Waits up to `timeout` until every matched reader has acknowledged everything this node's
+  // reliable writers wrote (choices, digests, plans, progress, coverage), so that what was sent
+  // last is not lost when the process ends right after. Returns false on timeout.
+  bool flush(std::chrono::milliseconds timeout);
+
+  // Moves what has been received into `out` (appending), waiting up to `timeout` for the first
+  // message when none is queued. Returns the number moved.
+  std::size_t wait(std::vector<Message>& out, std::chrono::milliseconds timeout);
+
+  // One line on the transports in use, for the log: "loopback only (UDPv4 127.0.0.1, SHM)" or
+  // a description of a user's profile.
+  const std::string& transportSummary() const;
+  // Remote endpoints matched so far on the heartbeats topic (for start-up logs).
+  int matchedHeartbeatWriters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dodge::agent

@@ -1,0 +1,381 @@
+#include "dodge/agent/dds_node.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+#include <utility>
+
+#include <dodge/msg/dodgePubSubTypes.h>
+#include <dodge/msg/topics.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+namespace dodge::agent {
+
+namespace dds = eprosima::fastdds::dds;
+using RetCode = eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+constexpr const char* kProfileVariable = "FASTRTPS_DEFAULT_PROFILES_FILE";
+
+// --- copies between the mirror structs and the generated types ------------------------------
+
+msg::MiniCell toDds(const MiniCell& m) {
+  msg::MiniCell out;
+  out.row(m.row);
+  out.col(m.col);
+  return out;
+}
+MiniCell fromDds(const msg::MiniCell& m) { return {m.row(), m.col()}; }
+
+msg::Heartbeat toDds(const Heartbeat& m) {
+  msg::Heartbeat out;
+  out.robot_id(m.robot_id);
+  out.incarnation(m.incarnation);
+  out.sequence_number(m.sequence_number);
+  out.state(m.state);
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.mini_cells_covered(m.mini_cells_covered);
+  return out;
+}
+Heartbeat fromDds(const msg::Heartbeat& m) {
+  return {m.robot_id(), m.incarnation(), m.sequence_number(), m.state(), m.mission_hash(), m.epoch(),
+          m.mini_cells_covered()};
+}
+
+msg::NodeChoice toDds(const NodeChoice& m) {
+  msg::NodeChoice out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.round(m.round);
+  out.robot_id(m.robot_id);
+  out.cell(m.cell);
+  return out;
+}
+NodeChoice fromDds(const msg::NodeChoice& m) { return {m.mission_hash(), m.epoch(), m.round(), m.robot_id(), m.cell()}; }
+
+msg::ReplicaDigest toDds(const ReplicaDigest& m) {
+  msg::ReplicaDigest out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.round(m.round);
+  out.robot_id(m.robot_id);
+  out.digest(m.digest);
+  return out;
+}
+ReplicaDigest fromDds(const msg::ReplicaDigest& m) {
+  return {m.mission_hash(), m.epoch(), m.round(), m.robot_id(), m.digest()};
+}
+
+msg::Plan toDds(const Plan& m) {
+  msg::Plan out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.robot_id(m.robot_id);
+  out.subarea_cells(m.subarea_cells);
+  out.route().reserve(m.route.size());
+  for (const auto& c : m.route) out.route().push_back(toDds(c));
+  out.replica_digest(m.replica_digest);
+  return out;
+}
+Plan fromDds(const msg::Plan& m) {
+  Plan out;
+  out.mission_hash = m.mission_hash();
+  out.epoch = m.epoch();
+  out.robot_id = m.robot_id();
+  out.subarea_cells = m.subarea_cells();
+  out.route.reserve(m.route().size());
+  for (const auto& c : m.route()) out.route.push_back(fromDds(c));
+  out.replica_digest = m.replica_digest();
+  return out;
+}
+
+msg::Progress toDds(const Progress& m) {
+  msg::Progress out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.robot_id(m.robot_id);
+  out.mini_cells_covered(m.mini_cells_covered);
+  out.current(toDds(m.current));
+  return out;
+}
+Progress fromDds(const msg::Progress& m) {
+  return {m.mission_hash(), m.epoch(), m.robot_id(), m.mini_cells_covered(), fromDds(m.current())};
+}
+
+msg::CoverageState toDds(const CoverageState& m) {
+  msg::CoverageState out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.robot_ids(m.robot_ids);
+  out.alive(m.alive);
+  out.state(m.state);
+  out.cells(m.cells);
+  out.mini_cells_covered(m.mini_cells_covered);
+  out.coverage_fraction(m.coverage_fraction);
+  out.overlap(m.overlap);
+  out.ratio(m.ratio);
+  out.replicas_agree(m.replicas_agree);
+  return out;
+}
+
+// --- the loopback-only check ---------------------------------------------------------------
+
+bool isLoopback(const eprosima::fastrtps::rtps::Locator_t& loc) {
+  return loc.kind == LOCATOR_KIND_UDPv4 && loc.address[12] == 127;
+}
+
+// What makes `qos` more than loopback-only, or "" when it is loopback-only: no builtin
+// transports, only UDPv4 bound to 127.0.0.0/8 and SHM, unicast discovery on 127.0.0.0/8.
+std::string loopbackViolation(const dds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return "builtin transports (every interface, multicast discovery)";
+  for (const auto& t : qos.transport().user_transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      if (u->interfaceWhiteList.empty()) return "a UDPv4 transport without an interface whitelist";
+      for (const auto& address : u->interfaceWhiteList) {
+        if (!address.starts_with("127.")) return "a UDPv4 transport on " + address;
+      }
+    } else if (!std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      return "a transport that is neither UDPv4 nor SHM";
+    }
+  }
+  const auto& builtin = qos.wire_protocol().builtin;
+  if (!builtin.metatrafficMulticastLocatorList.empty() || !qos.wire_protocol().default_multicast_locator_list.empty())
+    return "multicast locators";
+  if (builtin.metatrafficUnicastLocatorList.empty()) return "no discovery unicast locator (Fast DDS adds multicast)";
+  for (const auto& loc : builtin.metatrafficUnicastLocatorList) {
+    if (!isLoopback(loc)) return "a discovery locator off loopback";
+  }
+  for (const auto& loc : builtin.initialPeersList) {
+    if (!isLoopback(loc)) return "an initial peer off loopback";
+  }
+  return {};
+}
+
+// --- endpoints --------------------------------------------------------------------------------
+
+class Inbox {
+ public:
+  void push(Message message) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(message));
+    }
+    ready_.notify_one();
+  }
+  std::size_t wait(std::vector<Message>& out, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    ready_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+    const std::size_t n = queue_.size();
+    for (auto& m : queue_) out.push_back(std::move(m));
+    queue_.clear();
+    return n;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::vector<Message> queue_;
+};
+
+// Takes every sample as it arrives, drops this participant's own, queues the mirror.
+template <typename DdsType>
+class QueueingListener final : public dds::DataReaderListener {
+ public:
+  QueueingListener(Inbox& inbox, eprosima::fastrtps::rtps::GuidPrefix_t own) : inbox_(&inbox), own_(own) {}
+  void on_data_available(dds::DataReader* reader) override {
+    DdsType sample;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == RetCode::RETCODE_OK) {
+      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_) continue;
+      inbox_->push(fromDds(sample));
+    }
+  }
+
+ private:
+  Inbox* inbox_;
+  eprosima::fastrtps::rtps::GuidPrefix_t own_;
+};
+
+}  // namespace
+
+DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
+                                  const std::filesystem::path& loopback_default) {
+  DdsProfileChoice choice;
+  const char* from_env = std::getenv(kProfileVariable);
+  if (requested) {
+    choice = {*requested, true};
+  } else if (from_env != nullptr && *from_env != '\0') {
+    choice = {from_env, true};
+  } else {
+    choice = {loopback_default, false};
+  }
+  const std::string what = requested ? "--dds-profile" : from_env != nullptr && *from_env != '\0' ? kProfileVariable : "the default profile";
+  if (!std::filesystem::is_regular_file(choice.file)) {
+    throw DdsError(what + ": expected a Fast DDS XML profile file, found no file at " + choice.file.string());
+  }
+  choice.file = std::filesystem::absolute(choice.file);
+  setenv(kProfileVariable, choice.file.c_str(), 1);
+  return choice;
+}
+
+struct DdsNode::Impl {
+  Inbox inbox;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
+  dds::DataWriter* heartbeats = nullptr;
+  dds::DataWriter* choices = nullptr;
+  dds::DataWriter* digests = nullptr;
+  dds::DataWriter* plans = nullptr;
+  dds::DataWriter* progress = nullptr;
+  dds::DataWriter* coverage = nullptr;
+  dds::DataReader* heartbeat_reader = nullptr;
+  std::string summary;
+
+  ~Impl() {
+    if (participant == nullptr) return;
+    participant->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
+  dds::Topic* topic(const msg::TopicSpec& spec, dds::TypeSupport type) {
+    if (auto* existing = participant->find_topic(spec.name, eprosima::fastrtps::Duration_t(0, 0))) return existing;
+    if (type.register_type(participant) != RetCode::RETCODE_OK) throw DdsError(std::string("dds: cannot register the type of ") + spec.name);
+    dds::Topic* t = participant->create_topic(spec.name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) throw DdsError(std::string("dds: cannot create topic ") + spec.name);
+    return t;
+  }
+
+  dds::DataWriter* writer(const msg::TopicSpec& spec, dds::TypeSupport type) {
+    dds::Topic* t = topic(spec, std::move(type));
+    dds::DataWriterQos qos;
+    if (publisher->get_datawriter_qos_from_profile(spec.writer_profile, qos) != RetCode::RETCODE_OK) {
+      throw DdsError(std::string("dds: data_writer profile '") + spec.writer_profile + "': expected it in " +
+                     std::getenv(kProfileVariable) + ", found nothing");
+    }
+    dds::DataWriter* w = publisher->create_datawriter(t, qos);
+    if (w == nullptr) throw DdsError(std::string("dds: cannot create a writer on ") + spec.name);
+    return w;
+  }
+
+  template <typename DdsType>
+  dds::DataReader* reader(const msg::TopicSpec& spec, dds::TypeSupport type) {
+    dds::Topic* t = topic(spec, std::move(type));
+    dds::DataReaderQos qos;
+    if (subscriber->get_datareader_qos_from_profile(spec.reader_profile, qos) != RetCode::RETCODE_OK) {
+      throw DdsError(std::string("dds: data_reader profile '") + spec.reader_profile + "': expected it in " +
+                     std::getenv(kProfileVariable) + ", found nothing");
+    }
+    listeners.push_back(std::make_unique<QueueingListener<DdsType>>(inbox, participant->guid().guidPrefix));
+    dds::DataReader* r = subscriber->create_datareader(t, qos, listeners.back().get(), dds::StatusMask::data_available());
+    if (r == nullptr) throw DdsError(std::string("dds: cannot create a reader on ") + spec.name);
+    return r;
+  }
+
+  template <typename DdsType, typename Mirror>
+  void write(dds::DataWriter* w, const Mirror& message) {
+    if (w == nullptr) return;
+    DdsType sample = toDds(message);
+    // A failed write is the network's loss (transport.hpp): the protocol tolerates it.
+    w->write(&sample);
+  }
+};
+
+DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile)
+    : impl_(std::make_unique<Impl>()) {
+  if (domain < 0 || domain > 232) {
+    throw DdsError("--domain: expected a DDS domain id in 0..232, found " + std::to_string(domain));
+  }
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // The profile file is read on first use, which get_default_participant_qos() is not.
+  if (factory->load_profiles() != RetCode::RETCODE_OK) {
+    throw DdsError("dds: " + profile.file.string() + ": Fast DDS could not load it as an XML profile file");
+  }
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  const std::string violation = loopbackViolation(qos);
+  if (!violation.empty() && !profile.chosen_by_user) {
+    throw DdsError("dds: " + profile.file.string() + ": expected a loopback-only participant profile (is_default_profile), found " +
+                   violation + "\nhint: configs/dds/loopback.xml is the default; pass --dds-profile for another network");
+  }
+  impl_->summary = violation.empty() ? "loopback only (UDPv4 127.0.0.1, SHM), profile " + profile.file.string()
+                                     : "profile " + profile.file.string() + ": " + violation;
+  qos.name(name);
+  impl_->participant = factory->create_participant(domain, qos);
+  if (impl_->participant == nullptr) throw DdsError("dds: cannot create a participant on domain " + std::to_string(domain));
+  impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (impl_->publisher == nullptr || impl_->subscriber == nullptr) throw DdsError("dds: cannot create a publisher or subscriber");
+
+  const dds::TypeSupport heartbeat(new msg::HeartbeatPubSubType());
+  const dds::TypeSupport choice(new msg::NodeChoicePubSubType());
+  const dds::TypeSupport digest(new msg::ReplicaDigestPubSubType());
+  const dds::TypeSupport plan(new msg::PlanPubSubType());
+  const dds::TypeSupport progress(new msg::ProgressPubSubType());
+  Impl& d = *impl_;
+  d.heartbeat_reader = d.reader<msg::Heartbeat>(msg::kHeartbeatsTopic, heartbeat);
+  d.reader<msg::ReplicaDigest>(msg::kDigestsTopic, digest);
+  d.reader<msg::Plan>(msg::kPlansTopic, plan);
+  d.reader<msg::Progress>(msg::kProgressTopic, progress);
+  if (role == DdsRole::robot) {
+    d.reader<msg::NodeChoice>(msg::kChoicesTopic, choice);
+    d.heartbeats = d.writer(msg::kHeartbeatsTopic, heartbeat);
+    d.choices = d.writer(msg::kChoicesTopic, choice);
+    d.digests = d.writer(msg::kDigestsTopic, digest);
+    d.plans = d.writer(msg::kPlansTopic, plan);
+    d.progress = d.writer(msg::kProgressTopic, progress);
+  } else {
+    d.coverage = d.writer(msg::kCoverageTopic, dds::TypeSupport(new msg::CoverageStatePubSubType()));
+  }
+}
+
+DdsNode::~DdsNode() = default;
+
+void DdsNode::publish(const Heartbeat& message) { impl_->write<msg::Heartbeat>(impl_->heartbeats, message); }
+void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>(impl_->choices, message); }
+void DdsNode::publish(const ReplicaDigest& message) { impl_->write<msg::ReplicaDigest>(impl_->digests, message); }
+void DdsNode::publish(const Plan& message) { impl_->write<msg::Plan>(impl_->plans, message); }
+void DdsNode::publish(const Progress& message) { impl_->write<msg::Progress>(impl_->progress, message); }
+void DdsNode::publish(const CoverageState& message) { impl_->write<msg::CoverageState>(impl_->coverage, message); }
+
+bool DdsNode::flush(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
+  for (dds::DataWriter* w : {impl_->choices, impl_->digests, impl_->plans, impl_->progress, impl_->coverage}) {
+    if (w == nullptr) continue;
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const eprosima::fastrtps::Duration_t wait(std::max(0.0, left));
+    all = w->wait_for_acknowledgments(wait) == RetCode::RETCODE_OK && all;
+  }
+  return all;
+}
+
+std::size_t DdsNode::wait(std::vector<Message>& out, std::chrono::milliseconds timeout) {
+  return impl_->inbox.wait(out, timeout);
+}
+
+const std::string& DdsNode::transportSummary() const { return impl_->summary; }
+
+int DdsNode::matchedHeartbeatWriters() const {
+  dds::SubscriptionMatchedStatus status;
+  impl_->heartbeat_reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace dodge::agent

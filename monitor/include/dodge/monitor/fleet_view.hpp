@@ -1,0 +1,151 @@
+#pragma once
+// The monitor's picture of the fleet, built only from what robots publish (Heartbeat, Plan,
+// Progress) and time: who is alive, what each robot planned, how far it has driven, and the
+// fleet's coverage, overlap and balance. No DDS in here: dodge-monitor feeds it the messages it
+// receives and publishes coverageState().
+//
+// Messages arrive over the network, so each is checked before it touches anything; a bad one is
+// counted by reason, logged the first time its reason is seen, and dropped. Delivery may repeat
+// or reorder messages: a repeated plan, an older progress or an older heartbeat is ignored
+// without counting it as bad.
+//
+// Progress comes at the robots' driving rate (tens of messages a second per robot), so the
+// driven mini-cells are kept as a count grid updated by each advance, and the plan metrics are
+// recomputed only when a plan changes.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dodge/agent/messages.hpp"
+#include "dodge/config/mission.hpp"
+#include "dodge/map/cell_grid.hpp"
+
+namespace dodge::monitor {
+
+using Clock = std::chrono::steady_clock;
+
+// Why a message was dropped.
+enum class MonitorRejection {
+  unknown_robot,     // robot_id is not in the mission
+  other_mission,     // mission_hash differs from ours
+  bad_heartbeat,     // a state no robot sends about itself
+  stale_epoch,       // a plan or progress of an epoch older than the robot's current plan
+  bad_plan,          // subarea or route breaks a rule of a well-formed STC plan
+  conflicting_plan,  // a different plan for the epoch the robot already has a plan of
+  bad_progress,      // mini_cells_covered off the route, or `current` not where it says
+};
+inline constexpr int kMonitorRejectionKinds = 7;
+std::string_view toString(MonitorRejection reason);  // "unknown robot", ...
+std::string jsonKey(MonitorRejection reason);        // "unknown_robot", ...
+
+// "joining", "planning", "executing", "done", "leaving", "dead", or "state N" for others.
+std::string_view stateName(std::uint8_t state);
+
+// What the monitor knows of one robot.
+struct RobotView {
+  int id = 0;
+  map::Cell start;
+  // From heartbeats.
+  bool heard = false;
+  Clock::time_point last_heard{};
+  std::uint8_t state = agent::heartbeat_state::kJoining;  // the last heartbeat's
+  std::uint64_t incarnation = 0;
+  std::uint64_t previous_incarnation = 0;  // the one before the last restart, if any
+  std::uint64_t sequence_number = 0;
+  int restarts = 0;  // incarnation changes seen
+  // From plans and progress.
+  bool has_plan = false;
+  agent::Plan plan;              // the newest accepted plan (epoch, cells, route, digest)
+  std::uint32_t covered = 0;     // route[0 .. covered) driven, from the newest progress
+  agent::MiniCell current;       // route[covered - 1] once covered > 0
+  // The newest progress of an epoch whose plan has not arrived yet: plans and progress travel
+  // on different topics, so a progress may overtake its plan. Checked and applied with the plan.
+  std::optional<agent::Progress> early;
+};
+
+class FleetView {
+ public:
+  // `mission` must outlive the view. Robots are those of the mission, in its (id) order.
+  FleetView(const config::Mission& mission, std::uint64_t mission_hash);
+
+  void onHeartbeat(const agent::Heartbeat& message, Clock::time_point now);
+  void onPlan(const agent::Plan& message, Clock::time_point now);
+  void onProgress(const agent::Progress& message, Clock::time_point now);
+
+  const config::Mission& mission() const { return *mission_; }
+  std::uint64_t missionHash() const { return mission_hash_; }
+  const std::vector<RobotView>& robots() const { return robots_; }
+
+  // Heard within timing.dead_after_ms before `now`.
+  bool alive(const RobotView& robot, Clock::time_point now) const;
+  // The state CoverageState reports: the last heartbeat's, except kDeadDeclared for a robot
+  // that went silent without saying it was leaving.
+  std::uint8_t reportedState(const RobotView& robot, Clock::time_point now) const;
+  int aliveCount(Clock::time_point now) const;
+  int plannedCount() const;
+  // When the first message was accepted (the start of the mission as the monitor saw it).
+  std::optional<Clock::time_point> firstAccepted() const { return first_accepted_; }
+
+  // Coverage: the union of every robot's driven prefix of its current route, in mini-cells. A
+  // plan replaced by a newer epoch takes its driven prefix with it (its progress restarts).
+  int coverableMiniCells() const { return 4 * mission_->grid.freeCount(); }
+  int coveredMiniCells() const { return covered_mini_cells_; }
+  double coverageFraction() const;
+  bool complete() const { return covered_mini_cells_ == coverableMiniCells(); }
+  // How many robots drove mini-cell `m` along their current routes (0 outside the grid).
+  int driveCount(map::MiniCell m) const;
+  // Every robot has said it is done, or has driven its whole route.
+  bool allFinished() const;
+
+  // Of the current plans (plan::computeMetrics): r_o of eq. (4) in cells, and Max / Ideal Max,
+  // which is 0 until every robot has a plan.
+  int overlap() const { return overlap_; }
+  double ratio() const { return ratio_; }
+  // The newest epoch of any accepted plan (0 before any).
+  std::uint32_t epoch() const { return newest_epoch_; }
+  // Every robot of the mission has a plan of the newest epoch, all with one replica digest.
+  bool replicasAgree() const { return replicas_agree_; }
+
+  agent::CoverageState coverageState(Clock::time_point now) const;
+
+  std::uint64_t rejected(MonitorRejection reason) const { return rejected_[static_cast<std::size_t>(reason)]; }
+  std::uint64_t rejectedTotal() const;
+  int restarts() const;  // over all robots
+
+  // Where log lines go (each starts with "monitor: "); none by default.
+  void setLogSink(std::function<void(std::string_view)> sink) { log_ = std::move(sink); }
+
+ private:
+  // The robot's index for a message that passed the common checks, or -1 (counted) otherwise.
+  int admit(std::uint64_t mission_hash, std::uint32_t robot_id, const char* what);
+  void reject(MonitorRejection reason, const std::string& detail);
+  // Empty when `plan` is a well-formed plan of robot `index`, else what is wrong with it.
+  std::string planProblem(const agent::Plan& plan, int index) const;
+  std::string progressProblem(const agent::Progress& progress, const RobotView& robot) const;
+  void notePlanChange();
+  // Adds (+1) or removes (-1) route[from .. to) of `robot` in the drive counts.
+  void drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta);
+  std::size_t miniIndex(agent::MiniCell m) const;
+  void accepted(Clock::time_point now);
+
+  const config::Mission* mission_;
+  std::uint64_t mission_hash_;
+  std::vector<RobotView> robots_;
+  std::vector<std::uint8_t> drive_counts_;  // per mini-cell, row-major: robots that drove it
+  int covered_mini_cells_ = 0;              // mini-cells with a non-zero drive count
+  int overlap_ = 0;
+  double ratio_ = 0.0;
+  std::uint32_t newest_epoch_ = 0;
+  bool replicas_agree_ = false;
+  std::optional<Clock::time_point> first_accepted_;
+  std::array<std::uint64_t, kMonitorRejectionKinds> rejected_{};
+  std::function<void(std::string_view)> log_;
+};
+
+}  // namespace dodge::monitor

@@ -1,0 +1,337 @@
+#include "dodge/monitor/fleet_view.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "dodge/plan/metrics.hpp"
+
+namespace dodge::monitor {
+
+namespace hs = agent::heartbeat_state;
+
+std::string_view toString(MonitorRejection reason) {
+  switch (reason) {
+    case MonitorRejection::unknown_robot: return "unknown robot";
+    case MonitorRejection::other_mission: return "other mission";
+    case MonitorRejection::bad_heartbeat: return "bad heartbeat";
+    case MonitorRejection::stale_epoch: return "stale epoch";
+    case MonitorRejection::bad_plan: return "bad plan";
+    case MonitorRejection::conflicting_plan: return "conflicting plan";
+    case MonitorRejection::bad_progress: return "bad progress";
+  }
+  return "?";
+}
+
+std::string jsonKey(MonitorRejection reason) {
+  std::string key(toString(reason));
+  std::replace(key.begin(), key.end(), ' ', '_');
+  return key;
+}
+
+std::string_view stateName(std::uint8_t state) {
+  switch (state) {
+    case hs::kJoining: return "joining";
+    case hs::kPlanning: return "planning";
+    case hs::kExecuting: return "executing";
+    case hs::kDone: return "done";
+    case hs::kLeaving: return "leaving";
+    case hs::kDeadDeclared: return "dead";
+    default: return "unknown state";
+  }
+}
+
+namespace {
+
+int indexOf(const config::Mission& mission, std::uint32_t id) {
+  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
+    if (static_cast<std::uint32_t>(mission.robots[k].id) == id) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::string str(agent::MiniCell m) { return "(" + std::to_string(m.row) + ", " + std::to_string(m.col) + ")"; }
+
+map::CellId cellOf(const map::CellGrid& grid, agent::MiniCell m) { return grid.id(map::Cell{m.row / 2, m.col / 2}); }
+
+bool adjacent(agent::MiniCell a, agent::MiniCell b) { return std::abs(a.row - b.row) + std::abs(a.col - b.col) == 1; }
+
+// Empty when every subarea cell is a free cell of the grid, ascending and distinct.
+std::string subareaProblem(const map::CellGrid& grid, const std::vector<std::int32_t>& cells) {
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const std::int32_t c = cells[k];
+    const std::string at = "subarea_cells[" + std::to_string(k) + "] = " + std::to_string(c);
+    if (c < 0 || c >= grid.size()) return at + ": not a cell of the grid (0.." + std::to_string(grid.size() - 1) + ")";
+    if (grid.blocked(c)) return at + ": a blocked cell";
+    if (k > 0 && c <= cells[k - 1]) return at + ": not above the cell before it (cells must ascend)";
+  }
+  return {};
+}
+
+// Empty when `route` is a walk over every mini-cell of the subarea (`in_subarea` per cell)
+// exactly once, by 4-neighbour steps, beginning in cell `start`.
+std::string routeProblem(const map::CellGrid& grid, const std::vector<agent::MiniCell>& route,
+                         const std::vector<bool>& in_subarea, map::CellId start) {
+  std::vector<bool> seen(static_cast<std::size_t>(grid.miniRows() * grid.miniCols()), false);
+  for (std::size_t k = 0; k < route.size(); ++k) {
+    const agent::MiniCell m = route[k];
+    const std::string at = "route[" + std::to_string(k) + "] = " + str(m);
+    if (m.row < 0 || m.row >= grid.miniRows() || m.col < 0 || m.col >= grid.miniCols()) {
+      return at + ": not a mini-cell of the grid";
+    }
+    if (!in_subarea[static_cast<std::size_t>(cellOf(grid, m))]) return at + ": outside the subarea";
+    const auto index = static_cast<std::size_t>(m.row * grid.miniCols() + m.col);
+    if (seen[index]) return at + ": visited twice";
+    seen[index] = true;
+    if (k > 0 && !adjacent(route[k - 1], m)) return at + ": not a 4-neighbour of route[" + std::to_string(k - 1) + "]";
+  }
+  if (!route.empty() && cellOf(grid, route[0]) != start) {
+    const map::Cell s = grid.cell(start);
+    return "route[0] = " + str(route[0]) + ": not in the start cell (" + std::to_string(s.row) + ", " +
+           std::to_string(s.col) + ")";
+  }
+  return {};
+}
+
+}  // namespace
+
+FleetView::FleetView(const config::Mission& mission, std::uint64_t mission_hash)
+    : mission_(&mission),
+      mission_hash_(mission_hash),
+      drive_counts_(static_cast<std::size_t>(mission.grid.miniRows() * mission.grid.miniCols()), 0) {
+  for (const auto& r : mission.robots) {
+    RobotView view;
+    view.id = r.id;
+    view.start = r.cell;
+    robots_.push_back(view);
+  }
+}
+
+std::uint64_t FleetView::rejectedTotal() const {
+  std::uint64_t total = 0;
+  for (const auto n : rejected_) total += n;
+  return total;
+}
+
+int FleetView::restarts() const {
+  int total = 0;
+  for (const auto& r : robots_) total += r.restarts;
+  return total;
+}
+
+void FleetView::reject(MonitorRejection reason, const std::string& detail) {
+  auto& count = rejected_[static_cast<std::size_t>(reason)];
+  if (count++ == 0 && log_) log_("monitor: dropped (" + std::string(toString(reason)) + "): " + detail);
+}
+
+void FleetView::accepted(Clock::time_point now) {
+  if (!first_accepted_) first_accepted_ = now;
+}
+
+int FleetView::admit(std::uint64_t mission_hash, std::uint32_t robot_id, const char* what) {
+  const auto from = [&] { return std::string(what) + " from robot " + std::to_string(robot_id); };
+  if (mission_hash != mission_hash_) {
+    reject(MonitorRejection::other_mission, from() + ": mission hash " + std::to_string(mission_hash) + ", expected " +
+                                                std::to_string(mission_hash_));
+    return -1;
+  }
+  const int index = indexOf(*mission_, robot_id);
+  if (index < 0) reject(MonitorRejection::unknown_robot, from() + ": not a robot of " + mission_->source);
+  return index;
+}
+
+void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point now) {
+  const int index = admit(message.mission_hash, message.robot_id, "heartbeat");
+  if (index < 0) return;
+  if (message.state > hs::kLeaving) {
+    reject(MonitorRejection::bad_heartbeat, "heartbeat from robot " + std::to_string(message.robot_id) + ": state " +
+                                                std::to_string(message.state) + ", expected 0..4");
+    return;
+  }
+  RobotView& robot = robots_[static_cast<std::size_t>(index)];
+  if (robot.heard && message.incarnation != robot.incarnation) {
+    // A late beat of the incarnation before a restart is old news, not another restart.
+    if (robot.restarts > 0 && message.incarnation == robot.previous_incarnation) return;
+    robot.previous_incarnation = robot.incarnation;
+    ++robot.restarts;
+  } else if (robot.heard && message.sequence_number <= robot.sequence_number) {
+    return;  // repeated or overtaken by a newer one
+  }
+  robot.heard = true;
+  robot.incarnation = message.incarnation;
+  robot.sequence_number = message.sequence_number;
+  robot.state = message.state;
+  robot.last_heard = now;
+  accepted(now);
+}
+
+std::string FleetView::planProblem(const agent::Plan& plan, int index) const {
+  const map::CellGrid& grid = mission_->grid;
+  if (std::string p = subareaProblem(grid, plan.subarea_cells); !p.empty()) return p;
+  if (plan.route.size() != 4 * plan.subarea_cells.size()) {
+    return "route of " + std::to_string(plan.route.size()) + " mini-cells, expected 4 x " +
+           std::to_string(plan.subarea_cells.size()) + " cells = " + std::to_string(4 * plan.subarea_cells.size());
+  }
+  if (plan.route.empty()) return "empty subarea";
+  std::vector<bool> in_subarea(static_cast<std::size_t>(grid.size()), false);
+  for (const std::int32_t c : plan.subarea_cells) in_subarea[static_cast<std::size_t>(c)] = true;
+  return routeProblem(grid, plan.route, in_subarea, grid.id(robots_[static_cast<std::size_t>(index)].start));
+}
+
+void FleetView::onPlan(const agent::Plan& message, Clock::time_point now) {
+  const int index = admit(message.mission_hash, message.robot_id, "plan");
+  if (index < 0) return;
+  RobotView& robot = robots_[static_cast<std::size_t>(index)];
+  const auto from = [&] {
+    return "plan from robot " + std::to_string(message.robot_id) + " epoch " + std::to_string(message.epoch);
+  };
+  if (robot.has_plan && message.epoch < robot.plan.epoch) {
+    reject(MonitorRejection::stale_epoch, from() + ": its plan of epoch " + std::to_string(robot.plan.epoch) + " is newer");
+    return;
+  }
+  if (robot.has_plan && message == robot.plan) return;  // re-delivered
+  if (const std::string problem = planProblem(message, index); !problem.empty()) {
+    reject(MonitorRejection::bad_plan, from() + ": " + problem);
+    return;
+  }
+  if (robot.has_plan && message.epoch == robot.plan.epoch) {
+    reject(MonitorRejection::conflicting_plan, from() + ": differs from the plan of that epoch already taken in");
+    return;
+  }
+  if (robot.has_plan) drive(robot, 0, robot.covered, -1);
+  robot.has_plan = true;
+  robot.plan = message;
+  robot.covered = 0;
+  robot.current = {};
+  notePlanChange();
+  accepted(now);
+  if (robot.early && robot.early->epoch <= message.epoch) {
+    const agent::Progress early = *robot.early;
+    robot.early.reset();
+    onProgress(early, now);
+  }
+}
+
+std::string FleetView::progressProblem(const agent::Progress& progress, const RobotView& robot) const {
+  const auto length = robot.plan.route.size();
+  if (progress.mini_cells_covered < 1 || progress.mini_cells_covered > length) {
+    return "mini_cells_covered " + std::to_string(progress.mini_cells_covered) + ", expected 1.." +
+           std::to_string(length) + " (the route's length)";
+  }
+  const agent::MiniCell expected = robot.plan.route[progress.mini_cells_covered - 1];
+  if (!(progress.current == expected)) {
+    return "current " + str(progress.current) + ", but route[" + std::to_string(progress.mini_cells_covered - 1) +
+           "] is " + str(expected);
+  }
+  return {};
+}
+
+void FleetView::onProgress(const agent::Progress& message, Clock::time_point now) {
+  const int index = admit(message.mission_hash, message.robot_id, "progress");
+  if (index < 0) return;
+  RobotView& robot = robots_[static_cast<std::size_t>(index)];
+  const auto from = [&] {
+    return "progress from robot " + std::to_string(message.robot_id) + " epoch " + std::to_string(message.epoch);
+  };
+  if (!robot.has_plan || message.epoch > robot.plan.epoch) {
+    const bool newer = !robot.early || message.epoch > robot.early->epoch ||
+                       (message.epoch == robot.early->epoch && message.mini_cells_covered > robot.early->mini_cells_covered);
+    if (newer) robot.early = message;
+    return;
+  }
+  if (message.epoch < robot.plan.epoch) {
+    reject(MonitorRejection::stale_epoch, from() + ": its plan of epoch " + std::to_string(robot.plan.epoch) + " is newer");
+    return;
+  }
+  if (const std::string problem = progressProblem(message, robot); !problem.empty()) {
+    reject(MonitorRejection::bad_progress, from() + ": " + problem);
+    return;
+  }
+  if (message.mini_cells_covered <= robot.covered) return;  // overtaken by a newer one
+  drive(robot, robot.covered, message.mini_cells_covered, +1);
+  robot.covered = message.mini_cells_covered;
+  robot.current = message.current;
+  accepted(now);
+}
+
+std::size_t FleetView::miniIndex(agent::MiniCell m) const {
+  return static_cast<std::size_t>(m.row * mission_->grid.miniCols() + m.col);
+}
+
+void FleetView::drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta) {
+  for (std::uint32_t k = from; k < to; ++k) {
+    auto& count = drive_counts_[miniIndex(robot.plan.route[k])];
+    if (delta > 0 && count++ == 0) ++covered_mini_cells_;
+    if (delta < 0 && --count == 0) --covered_mini_cells_;
+  }
+}
+
+int FleetView::driveCount(map::MiniCell m) const {
+  const map::CellGrid& g = mission_->grid;
+  if (m.row < 0 || m.row >= g.miniRows() || m.col < 0 || m.col >= g.miniCols()) return 0;
+  return drive_counts_[miniIndex(agent::MiniCell{m.row, m.col})];
+}
+
+// Plans change a few times per mission, so the partition metrics are recomputed here whole.
+void FleetView::notePlanChange() {
+  plan::Partition partition;
+  newest_epoch_ = 0;
+  for (const auto& r : robots_) {
+    partition.subareas.push_back({std::vector<map::CellId>(r.plan.subarea_cells.begin(), r.plan.subarea_cells.end())});
+    if (r.has_plan) newest_epoch_ = std::max(newest_epoch_, r.plan.epoch);
+  }
+  const plan::Metrics metrics = plan::computeMetrics(mission_->grid, partition);  // cells checked by planProblem
+  overlap_ = metrics.overlap_cells;
+  const bool all_planned = plannedCount() == static_cast<int>(robots_.size());
+  ratio_ = all_planned ? metrics.ratio : 0.0;
+  replicas_agree_ = all_planned && std::all_of(robots_.begin(), robots_.end(), [&](const RobotView& r) {
+                      return r.plan.epoch == newest_epoch_ && r.plan.replica_digest == robots_[0].plan.replica_digest;
+                    });
+}
+
+bool FleetView::alive(const RobotView& robot, Clock::time_point now) const {
+  return robot.heard && now - robot.last_heard < std::chrono::milliseconds(mission_->timing.dead_after_ms);
+}
+
+std::uint8_t FleetView::reportedState(const RobotView& robot, Clock::time_point now) const {
+  if (robot.heard && !alive(robot, now) && robot.state != hs::kLeaving) return hs::kDeadDeclared;
+  return robot.state;
+}
+
+int FleetView::aliveCount(Clock::time_point now) const {
+  return static_cast<int>(std::count_if(robots_.begin(), robots_.end(), [&](const RobotView& r) { return alive(r, now); }));
+}
+
+int FleetView::plannedCount() const {
+  return static_cast<int>(std::count_if(robots_.begin(), robots_.end(), [](const RobotView& r) { return r.has_plan; }));
+}
+
+double FleetView::coverageFraction() const {
+  const int coverable = coverableMiniCells();
+  return coverable > 0 ? static_cast<double>(covered_mini_cells_) / coverable : 0.0;
+}
+
+bool FleetView::allFinished() const {
+  return std::all_of(robots_.begin(), robots_.end(), [](const RobotView& r) {
+    return (r.heard && r.state == hs::kDone) || (r.has_plan && r.covered == r.plan.route.size());
+  });
+}
+
+agent::CoverageState FleetView::coverageState(Clock::time_point now) const {
+  agent::CoverageState s;
+  s.mission_hash = mission_hash_;
+  s.epoch = newest_epoch_;
+  for (const auto& r : robots_) {
+    s.robot_ids.push_back(static_cast<std::uint32_t>(r.id));
+    s.alive.push_back(alive(r, now));
+    s.state.push_back(reportedState(r, now));
+    s.cells.push_back(static_cast<std::uint32_t>(r.plan.subarea_cells.size()));
+    s.mini_cells_covered.push_back(r.covered);
+  }
+  s.coverage_fraction = coverageFraction();
+  s.overlap = static_cast<std::uint32_t>(overlap_);
+  s.ratio = ratio_;
+  s.replicas_agree = replicas_agree_;
+  return s;
+}
+
+}  // namespace dodge::monitor

@@ -1,0 +1,174 @@
+#include "dodge/monitor/monitor_app.hpp"
+
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ostream>
+#include <sstream>
+#include <type_traits>
+#include <variant>
+
+#include "dodge/agent/daemon.hpp"
+#include "dodge/agent/dds_node.hpp"
+#include "dodge/agent/timed_log.hpp"
+#include "dodge/config/mission.hpp"
+#include "dodge/core/args.hpp"
+#include "dodge/core/error.hpp"
+#include "dodge/monitor/fleet_view.hpp"
+#include "dodge/monitor/report.hpp"
+#include "dodge/monitor/terminal_view.hpp"
+
+namespace dodge::monitor {
+
+const char* const kMonitorUsage =
+    "usage: dodge-monitor --mission FILE [--domain D] [--out DIR] [--timeout S] [--view MODE]\n"
+    "                     [--dds-profile FILE]\n"
+    "\n"
+    "Watches the fleet of a mission over DDS: who is alive, what each robot planned, how far it\n"
+    "has driven, coverage, overlap, ratio and whether the robots' replicas agree. Publishes\n"
+    "rt/dodge/coverage and, when the mission ends, writes DIR/report.json and DIR/report.svg.\n"
+    "\n"
+    "options:\n"
+    "  --mission FILE      the fleet's mission file\n"
+    "  --domain D          DDS domain id, 0..232 (default 0)\n"
+    "  --out DIR           where the report goes (default out)\n"
+    "  --timeout S         give up after S seconds (default 600)\n"
+    "  --view MODE         tty (full-screen view), plain (a status line a second), none, or auto\n"
+    "                      (tty when standard output is a terminal, else plain; the default)\n"
+    "  --dds-profile FILE  Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else\n"
+    "                      the loopback-only configs/dds/loopback.xml)\n"
+    "  --help              this text\n"
+    "\n"
+    "exit status: 0 every free mini-cell covered and every robot finished; 1 timeout, or the\n"
+    "fleet fell silent first; 2 bad command line; 128+N stopped by signal N.\n";
+
+std::optional<MonitorOptions> parseMonitorArgs(const std::vector<std::string>& argv) {
+  const Args args("dodge-monitor", argv, {"--mission", "--domain", "--out", "--timeout", "--view", "--dds-profile"},
+                  {"--help"});
+  if (args.has("--help")) return std::nullopt;
+  MonitorOptions o;
+  const auto mission = args.value("--mission");
+  if (!mission) throw UsageError("dodge-monitor: --mission: expected a mission file, found nothing\nhint: dodge-monitor --help");
+  o.mission = *mission;
+  o.domain = static_cast<int>(args.integer("--domain", 0, 232, 0));
+  o.out_dir = args.valueOr("--out", "out");
+  o.timeout_s = static_cast<int>(args.integer("--timeout", 1, 86400, 600));
+  if (const auto p = args.value("--dds-profile")) o.dds_profile = *p;
+  const std::string view = args.valueOr("--view", "auto");
+  if (view == "auto") o.view = ViewMode::automatic;
+  else if (view == "tty") o.view = ViewMode::tty;
+  else if (view == "plain") o.view = ViewMode::plain;
+  else if (view == "none") o.view = ViewMode::none;
+  else throw UsageError("dodge-monitor: --view: expected tty, plain, none or auto, found '" + view + "'");
+  return o;
+}
+
+namespace {
+
+TerminalStyle terminalStyle() {
+  TerminalStyle style;
+  winsize size{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) {
+    style.columns = size.ws_col;
+    style.rows = size.ws_row;
+  }
+  return style;
+}
+
+// Every robot was heard and all of them have been silent (or left) for the dead-peer timeout.
+bool fleetGone(const FleetView& view, Clock::time_point now) {
+  for (const RobotView& r : view.robots()) {
+    if (!r.heard) return false;
+    if (view.alive(r, now) && r.state != agent::heartbeat_state::kLeaving) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signal, std::ostream& screen,
+               std::ostream& out) {
+  agent::TimedLog log(out);
+  const config::Mission mission = config::loadMission(options.mission);
+  const std::uint64_t hash = config::missionHash(mission);
+  const auto profile = agent::selectDdsProfile(options.dds_profile, agent::defaultLoopbackProfile());
+  agent::DdsNode node(options.domain, "dodge-monitor", agent::DdsRole::monitor, profile);
+  FleetView view(mission, hash);
+  view.setLogSink([&](std::string_view line) { log.line(line); });
+  const bool tty = options.view == ViewMode::tty || (options.view == ViewMode::automatic && isatty(STDOUT_FILENO));
+  const bool plain = options.view == ViewMode::plain || (options.view == ViewMode::automatic && !tty);
+  {
+    std::ostringstream hello;
+    hello << "monitor: mission " << mission.source << " (hash " << std::hex << hash << std::dec << "), "
+          << mission.robots.size() << " robots; domain " << options.domain << ", " << node.transportSummary();
+    log.line(hello.str());
+  }
+
+  const auto started = Clock::now();
+  const auto deadline = started + std::chrono::seconds(options.timeout_s);
+  auto next_frame = started;
+  auto next_status = started;
+  auto next_publish = started;
+  std::vector<bool> heard(mission.robots.size(), false), planned(mission.robots.size(), false),
+      finished(mission.robots.size(), false);
+  std::vector<agent::Message> inbox;
+  const auto finish = [&](int code, const std::string& why, Clock::time_point now) {
+    node.publish(view.coverageState(now));
+    if (tty) screen << renderFrame(view, now, terminalStyle()) << std::flush;
+    writeReport(view, now, options.out_dir);
+    log.line("monitor: " + why + "; " + statusLine(view, now));
+    log.line("monitor: report written to " + (options.out_dir / "report.json").string() + " and report.svg");
+    return code;
+  };
+  while (true) {
+    inbox.clear();
+    node.wait(inbox, std::chrono::milliseconds(20));
+    const auto now = Clock::now();
+    for (const agent::Message& m : inbox) {
+      std::visit(
+          [&](const auto& message) {
+            using M = std::decay_t<decltype(message)>;
+            if constexpr (std::is_same_v<M, agent::Heartbeat>) view.onHeartbeat(message, now);
+            else if constexpr (std::is_same_v<M, agent::Plan>) view.onPlan(message, now);
+            else if constexpr (std::is_same_v<M, agent::Progress>) view.onProgress(message, now);
+          },
+          m);
+    }
+    // Events worth a log line, once each.
+    for (std::size_t k = 0; k < view.robots().size(); ++k) {
+      const RobotView& r = view.robots()[k];
+      const std::string who = "monitor: robot " + std::to_string(r.id);
+      if (r.heard && !heard[k]) log.line(who + " heard");
+      if (r.has_plan && !planned[k]) {
+        log.line(who + " planned " + std::to_string(r.plan.subarea_cells.size()) + " cells, route of " +
+                 std::to_string(r.plan.route.size()) + " mini-cells");
+      }
+      const bool done = r.has_plan && r.covered == r.plan.route.size();
+      if (done && !finished[k]) log.line(who + " finished its route");
+      heard[k] = r.heard;
+      planned[k] = r.has_plan;
+      finished[k] = done;
+    }
+    if (const int sig = stop_signal.load(); sig != 0) return finish(128 + sig, "stopped by signal " + std::to_string(sig), now);
+    if (now >= next_publish) {
+      node.publish(view.coverageState(now));
+      next_publish = now + std::chrono::milliseconds(500);
+    }
+    if (tty && now >= next_frame) {
+      screen << renderFrame(view, now, terminalStyle()) << std::flush;
+      next_frame = now + std::chrono::milliseconds(200);
+    }
+    if (plain && now >= next_status) {
+      screen << statusLine(view, now) << "\n" << std::flush;
+      next_status = now + std::chrono::seconds(1);
+    }
+    if (view.complete() && view.allFinished()) return finish(kExitComplete, "mission complete", now);
+    if (now >= deadline) {
+      return finish(kExitIncomplete, "timeout after " + std::to_string(options.timeout_s) + " s (--timeout)", now);
+    }
+    if (fleetGone(view, now)) return finish(kExitIncomplete, "every robot has left or fallen silent", now);
+  }
+}
+
+}  // namespace dodge::monitor

@@ -1,0 +1,182 @@
+// Whole fleets on localhost: dodge-monitor and N dodge-agent processes over real DDS (the
+// loopback-only profile), each test on its own DDS domain so tests may run in parallel. Every
+// process is a ChildProcess, killed and reaped when the test ends, whatever happened; a failing
+// test prints every process's log.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "child_process.hpp"
+#include "dodge/config/mission.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using dodge::testing_support::ChildProcess;
+using dodge::testing_support::TempDir;
+using namespace std::chrono_literals;
+
+// One domain per test process (ctest runs each TEST in its own process).
+int domainId() { return 1 + static_cast<int>(getpid() % 99); }
+
+// A mission of configs/missions made fast for tests: driving at `speed` mini-cells a second,
+// heartbeats every 50 ms, start-up waiting at most `start_timeout_s`.
+dodge::config::Mission testMission(const std::string& name, int start_timeout_s = 20, double speed = 400) {
+  dodge::config::Mission m = dodge::config::loadMission(fs::path(DODGE_CONFIGS_DIR) / "missions" / name);
+  m.execution.speed_cells_per_s = speed;
+  m.timing.heartbeat_period_ms = 50;
+  m.timing.start_timeout_s = start_timeout_s;
+  return m;
+}
+
+class Fleet {
+ public:
+  Fleet() : out_(dir_.path() / "out") {}
+
+  std::string write(const std::string& name, const dodge::config::Mission& mission) const {
+    return dir_.write(name, dodge::config::formatMission(mission)).string();
+  }
+  ChildProcess& agent(const std::string& mission, int id) {
+    return start({DODGE_AGENT_BIN, "--mission", mission, "--id", std::to_string(id), "--domain",
+                  std::to_string(domainId()), "--out", out_.string()},
+                 "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
+  }
+  ChildProcess& monitor(const std::string& mission, int timeout_s) {
+    return start({DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
+                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"},
+                 "monitor");
+  }
+  const fs::path& out() const { return out_; }
+  nlohmann::json report() const {
+    std::ifstream in(out_ / "report.json");
+    return nlohmann::json::parse(in);
+  }
+  // Every process's output, for failure messages.
+  std::string logs() const {
+    std::ostringstream all;
+    for (const auto& p : processes_) all << "---- " << p->program() << " (pid " << p->pid() << ")\n" << p->output();
+    return all.str();
+  }
+
+ private:
+  ChildProcess& start(std::vector<std::string> argv, const std::string& log_name) {
+    processes_.push_back(std::make_unique<ChildProcess>(std::move(argv), dir_.path() / (log_name + ".log")));
+    return *processes_.back();
+  }
+
+  TempDir dir_;
+  fs::path out_;
+  std::vector<std::unique_ptr<ChildProcess>> processes_;  // killed and reaped when the fleet goes
+};
+
+// The route file a robot wrote: its waypoints, one line each after the header.
+int routeLines(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  int n = -1;  // the header
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+// The monitor exits 0 (complete coverage, every robot finished) and its report agrees: every
+// robot planned on the same replica, every free mini-cell was driven, nothing was dropped.
+void expectCompleteMission(Fleet& fleet, ChildProcess& monitor, std::vector<ChildProcess*> agents,
+                           std::size_t robots, std::chrono::milliseconds within) {
+  const auto code = monitor.waitFor(within);
+  ASSERT_TRUE(code.has_value()) << "the monitor did not end within " << within.count() << " ms\n" << fleet.logs();
+  EXPECT_EQ(*code, 0) << fleet.logs();
+  for (ChildProcess* a : agents) {
+    const auto agent_code = a->waitFor(10s);
+    ASSERT_TRUE(agent_code.has_value()) << "an agent did not end after the mission\n" << fleet.logs();
+    EXPECT_EQ(*agent_code, 0) << fleet.logs();
+    EXPECT_NE(a->output().find("peers' digests differing 0"), std::string::npos) << a->output();
+  }
+  const nlohmann::json report = fleet.report();
+  EXPECT_EQ(report["complete"], true);
+  EXPECT_EQ(report["coverage_fraction"], 1.0);
+  EXPECT_EQ(report["covered_mini_cells"], report["coverable_mini_cells"]);
+  EXPECT_EQ(report["replicas_agree"], true) << report.dump(1);
+  ASSERT_EQ(report["robots"].size(), robots);
+  for (const auto& r : report["robots"]) {
+    EXPECT_EQ(r["mini_cells_covered"], r["route_length"]) << "robot " << r["id"];
+    EXPECT_EQ(routeLines(fleet.out() / ("route-" + r["id"].dump() + ".csv")), r["route_length"].get<int>())
+        << "robot " << r["id"];
+  }
+  EXPECT_GE(report["ratio"].get<double>(), 1.0);
+}
+
+TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
+  Fleet fleet;
+  const std::string mission = fleet.write("yard-4.yaml", testMission("yard-4.yaml"));
+  ChildProcess& monitor = fleet.monitor(mission, 40);
+  std::vector<ChildProcess*> agents;
+  for (int id = 0; id < 4; ++id) agents.push_back(&fleet.agent(mission, id));
+  expectCompleteMission(fleet, monitor, agents, 4, 45s);
+  EXPECT_EQ(fleet.report()["rejected_total"], 0) << fleet.logs();
+}
+
+TEST(Fleet, EightRobotsOnATerrainCoverItAllWithIdenticalReplicas) {
+  Fleet fleet;
+  const std::string mission = fleet.write("terrain-8.yaml", testMission("terrain-8.yaml"));
+  ChildProcess& monitor = fleet.monitor(mission, 40);
+  std::vector<ChildProcess*> agents;
+  for (int id = 0; id < 8; ++id) agents.push_back(&fleet.agent(mission, id));
+  expectCompleteMission(fleet, monitor, agents, 8, 45s);
+  EXPECT_EQ(fleet.report()["rejected_total"], 0) << fleet.logs();
+}
+
+TEST(Fleet, RobotsStartedInShuffledOrderAndLateStillComplete) {
+  Fleet fleet;
+  const std::string mission = fleet.write("yard-4.yaml", testMission("yard-4.yaml"));
+  std::vector<ChildProcess*> agents;
+  for (const int id : {3, 1}) agents.push_back(&fleet.agent(mission, id));
+  ChildProcess& monitor = fleet.monitor(mission, 40);  // after some robots: it gets their history
+  agents.push_back(&fleet.agent(mission, 0));
+  std::this_thread::sleep_for(3s);  // the others wait for robot 2, beating
+  for (ChildProcess* a : agents) ASSERT_FALSE(a->poll().has_value()) << "an agent ended early\n" << fleet.logs();
+  agents.push_back(&fleet.agent(mission, 2));
+  expectCompleteMission(fleet, monitor, agents, 4, 45s);
+}
+
+TEST(Fleet, ARobotWithAnotherMissionIsRefusedAndTheFleetGoesOnWithoutIt) {
+  Fleet fleet;
+  const dodge::config::Mission ours = testMission("yard-4.yaml");
+  dodge::config::Mission theirs = testMission("yard-4.yaml", 4);
+  theirs.planning.seed = 99;  // any difference makes another mission hash
+  const std::string mission = fleet.write("yard-4.yaml", ours);
+  const std::string other = fleet.write("other.yaml", theirs);
+  ChildProcess& monitor = fleet.monitor(mission, 50);
+  std::vector<ChildProcess*> agents;
+  for (int id = 0; id < 3; ++id) agents.push_back(&fleet.agent(mission, id));
+  ChildProcess& stranger = fleet.agent(other, 3);
+
+  // The stranger never joins: it waits for robots of its own mission until its start timeout.
+  const auto code = stranger.waitFor(15s);
+  ASSERT_TRUE(code.has_value()) << "the robot of the other mission did not give up\n" << fleet.logs();
+  EXPECT_EQ(*code, 3) << stranger.output();
+  EXPECT_NE(stranger.output().find("dropped (other mission)"), std::string::npos) << stranger.output();
+  for (ChildProcess* a : agents) {
+    ASSERT_FALSE(a->poll().has_value()) << "a robot of the mission ended\n" << fleet.logs();
+    EXPECT_NE(a->output().find("dropped (other mission)"), std::string::npos) << a->output();
+    EXPECT_EQ(a->output().find("planning"), std::string::npos) << "planning started without robot 3\n" << a->output();
+  }
+
+  // The right robot 3 arrives and the mission completes.
+  agents.push_back(&fleet.agent(mission, 3));
+  expectCompleteMission(fleet, monitor, agents, 4, 45s);
+  EXPECT_GT(fleet.report()["rejected"]["other_mission"].get<int>(), 0);
+}
+
+}  // namespace

@@ -1,0 +1,164 @@
+#include "dodge/agent/robot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dodge/agent/executor.hpp"
+#include "dodge/agent/memory_transport.hpp"
+#include "dodge/config/mission.hpp"
+
+namespace dodge::agent {
+namespace {
+
+using namespace std::chrono_literals;
+
+// configs/missions/terrain-8.yaml (20x20 cells) with its first 4 robots only: a quick mission.
+config::Mission quickMission(double speed = 200) {
+  config::Mission m = config::loadMission(std::filesystem::path(DODGE_CONFIGS_DIR) / "missions" / "terrain-8.yaml");
+  m.robots.resize(4);
+  m.execution.speed_cells_per_s = speed;
+  return m;
+}
+
+// What a monitor would receive: every message the robots publish.
+struct Observer {
+  std::map<std::uint32_t, Plan> plans;
+  std::map<std::uint32_t, std::vector<Progress>> progress;
+  std::map<std::uint32_t, Heartbeat> last_beat;
+  void take(const Message& message) {
+    if (const auto* p = std::get_if<Plan>(&message)) {
+      EXPECT_EQ(plans.count(p->robot_id), 0U) << "robot " << p->robot_id << " published its plan twice";
+      plans[p->robot_id] = *p;
+    } else if (const auto* g = std::get_if<Progress>(&message)) {
+      progress[g->robot_id].push_back(*g);
+    } else if (const auto* h = std::get_if<Heartbeat>(&message)) {
+      last_beat[h->robot_id] = *h;
+    }
+  }
+};
+
+// Four robots and an observer on one bus (endpoints 0..3 and 4), reordered and duplicated.
+struct Fleet {
+  explicit Fleet(config::Mission m) : mission(std::move(m)), hash(config::missionHash(mission)), bus(5, {3, true, 0.1}) {
+    for (int k = 0; k < 4; ++k) {
+      robots.push_back(std::make_unique<Robot>(mission, hash, mission.robots[static_cast<std::size_t>(k)].id, 50 + k,
+                                               std::make_unique<FirstCandidateChooser>(), bus.endpoint(k)));
+      bus.attach(k, *robots.back());
+    }
+    bus.attach(4, [this](const Message& message, Clock::time_point) { observer.take(message); });
+  }
+  // 10 ms steps until every robot has finished and knows the fleet has settled, or `steps` ran
+  // out.
+  void run(int steps) {
+    for (int s = 0; s < steps; ++s) {
+      now += 10ms;
+      for (auto& r : robots) r->tick(now);
+      bus.deliverAll(now);
+      bool all = true;
+      for (auto& r : robots) all = all && r->phase() == RobotPhase::finished && r->fleetSettled(now);
+      if (all) return;
+    }
+  }
+  config::Mission mission;
+  std::uint64_t hash;
+  MemoryBus bus;
+  std::vector<std::unique_ptr<Robot>> robots;
+  Observer observer;
+  Clock::time_point now{};
+};
+
+TEST(Robot, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
+  Fleet f(quickMission());
+  f.run(20000);
+  std::set<std::pair<int, int>> driven;
+  for (const auto& r : f.robots) {
+    ASSERT_EQ(r->phase(), RobotPhase::finished) << "robot " << r->protocol().myId();
+    const Executor& ex = *r->executor();
+    const auto id = static_cast<std::uint32_t>(r->protocol().myId());
+    // The plan is the robot's cells of the replica, its digest the replica's.
+    const auto& cells = r->protocol().replica().chosen(r->protocol().myIndex());
+    EXPECT_EQ(std::set<int>(ex.plan().subarea_cells.begin(), ex.plan().subarea_cells.end()),
+              std::set<int>(cells.begin(), cells.end()));
+    EXPECT_EQ(ex.plan().route.size(), 4 * ex.plan().subarea_cells.size());
+    EXPECT_EQ(ex.plan().replica_digest, f.robots[0]->protocol().digest());
+    ASSERT_EQ(f.observer.plans.count(id), 1U);
+    EXPECT_EQ(f.observer.plans[id], ex.plan());
+    // Progress says where the robot is and reaches the route's end (the bus reorders and
+    // duplicates, so the order seen here is not the order sent).
+    const auto& steps = f.observer.progress[id];
+    ASSERT_FALSE(steps.empty());
+    std::uint32_t furthest = 0;
+    for (const Progress& p : steps) {
+      ASSERT_GE(p.mini_cells_covered, 1U);
+      EXPECT_EQ(p.current, ex.plan().route[p.mini_cells_covered - 1]);
+      furthest = std::max(furthest, p.mini_cells_covered);
+    }
+    EXPECT_EQ(furthest, ex.plan().route.size());
+    // Its heartbeats say it is done, with the whole route covered.
+    EXPECT_EQ(f.observer.last_beat[id].state, heartbeat_state::kDone);
+    EXPECT_EQ(f.observer.last_beat[id].mini_cells_covered, ex.plan().route.size());
+    for (const auto& m : ex.plan().route) driven.insert({m.row, m.col});
+    EXPECT_TRUE(r->fleetSettled(f.now));
+  }
+  EXPECT_EQ(driven.size(), static_cast<std::size_t>(4 * f.mission.grid.freeCount()));
+}
+
+TEST(Robot, ItWaitsForPeersStillDrivingAndNotForSilentOnes) {
+  Fleet f(quickMission(20));
+  // Run until one robot has finished while another is still driving.
+  Robot* early = nullptr;
+  for (int s = 0; s < 20000 && early == nullptr; ++s) {
+    f.now += 10ms;
+    for (auto& r : f.robots) r->tick(f.now);
+    f.bus.deliverAll(f.now);
+    bool driving = false;
+    for (auto& r : f.robots) driving = driving || r->phase() == RobotPhase::executing;
+    for (auto& r : f.robots) {
+      if (driving && r->phase() == RobotPhase::finished) early = r.get();
+    }
+  }
+  ASSERT_NE(early, nullptr) << "no robot finished while another was driving";
+  EXPECT_FALSE(early->fleetSettled(f.now));
+  // The others fall silent (no more ticks): after dead_after_ms it stops waiting.
+  f.now += std::chrono::milliseconds(f.mission.timing.dead_after_ms + 10);
+  EXPECT_TRUE(early->fleetSettled(f.now));
+}
+
+TEST(Executor, DrivesAtTheMissionsSpeedFromTheStart) {
+  const config::Mission mission = quickMission(20);
+  std::vector<map::CellId> cells;
+  for (map::CellId c = 0; c < mission.grid.size(); ++c) {
+    if (mission.grid.isFree(c)) cells.push_back(c);
+  }
+  Executor ex(mission, 9, 0, mission.robots[0].id, cells, 77);
+  MemoryBus bus(2);
+  std::vector<Progress> seen;
+  bus.attach(1, [&](const Message& m, Clock::time_point) {
+    if (const auto* p = std::get_if<Progress>(&m)) seen.push_back(*p);
+  });
+  const Clock::time_point t0{};
+  EXPECT_EQ(ex.covered(), 0U);
+  ex.start(bus.endpoint(0), t0);
+  EXPECT_EQ(ex.covered(), 1U);
+  EXPECT_EQ(ex.plan().route.front().row / 2, mission.robots[0].cell.row);
+  EXPECT_EQ(ex.plan().route.front().col / 2, mission.robots[0].cell.col);
+  ex.tick(bus.endpoint(0), t0 + 500ms);  // 20 mini-cells a second: 10 steps on
+  EXPECT_EQ(ex.covered(), 11U);
+  ex.tick(bus.endpoint(0), t0 + 520ms);  // not a whole step more: nothing new
+  ex.tick(bus.endpoint(0), t0 + 10000s);
+  EXPECT_TRUE(ex.finished());
+  EXPECT_EQ(ex.covered(), ex.plan().route.size());
+  bus.deliverAll(t0);
+  ASSERT_EQ(seen.size(), 3U);
+  EXPECT_EQ(seen[0].mini_cells_covered, 1U);
+  EXPECT_EQ(seen[1].mini_cells_covered, 11U);
+  EXPECT_EQ(seen[2].mini_cells_covered, ex.plan().route.size());
+}
+
+}  // namespace
+}  // namespace dodge::agent
