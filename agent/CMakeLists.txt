@@ -5,6 +5,7 @@ add_library(dodge_agent_core
   src/executor.cpp
   src/memory_transport.cpp
   src/protocol.cpp
+  src/replan.cpp
   src/robot.cpp
 )
 add_library(dodge::agent_core ALIAS dodge_agent_core)

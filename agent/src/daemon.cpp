@@ -36,7 +36,9 @@ const char* const kAgentUsage =
     "  --help              this text\n"
     "\n"
     "exit status: 0 done; 1 bad input or DDS failure; 2 bad command line; 3 not every robot of\n"
-    "the mission heard within timing.start_timeout_s; 128+N stopped by signal N before the end.\n";
+    "the mission heard within timing.start_timeout_s; 4 declared dead by the fleet (it was\n"
+    "silent too long, or restarted), so it took no more cells; 128+N stopped by signal N before\n"
+    "the end.\n";
 
 std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv) {
   const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile"}, {"--help"});
@@ -117,7 +119,10 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
   int my_index = 0;
   while (mission.robots[static_cast<std::size_t>(my_index)].id != options.id) ++my_index;
   Robot robot(mission, hash, options.id, incarnation,
-              std::make_unique<PolicyChooser>(loaded, start_env, my_index, mission.planning), node);
+              std::make_unique<PolicyChooser>(loaded, start_env, my_index, mission.planning), node,
+              [&](const policy::CoverageEnv& env, int index) -> std::unique_ptr<ChoicePolicy> {
+                return std::make_unique<PolicyChooser>(loaded, env, index, mission.planning);
+              });
   robot.setLogSink([&](std::string_view line) { log.line(line); });
 
   std::ostringstream hello;
@@ -131,7 +136,7 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
   RobotPhase phase = robot.phase();
   std::vector<Message> inbox;
   std::optional<Clock::time_point> finished_at;
-  bool route_written = false;
+  std::optional<std::uint32_t> route_epoch;  // of the route last written
   robot.tick(started);
   while (true) {
     if (const int sig = stop_signal.load(); sig != 0) {
@@ -150,21 +155,35 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
 
     if (robot.phase() != phase) {
       phase = robot.phase();
-      if (robot.executor() != nullptr && !route_written) {
-        route_written = true;
+      if (robot.executor() != nullptr && route_epoch != robot.executor()->plan().epoch) {
         const Executor& ex = *robot.executor();
-        const double seconds = std::chrono::duration<double>(*robot.planningEnded() - *robot.planningStarted()).count();
+        route_epoch = ex.plan().epoch;
         std::ostringstream planned;
-        planned << me << "planned in " << seconds << " s: " << robot.protocol().appliedTurns() << " turns, "
-                << ex.plan().subarea_cells.size() << " cells, route of " << ex.plan().route.size()
-                << " mini-cells; replica digest " << std::hex << ex.plan().replica_digest << std::dec
-                << ", peers' digests differing " << robot.protocol().digestMismatches();
+        if (*route_epoch == 0) {
+          const double seconds = std::chrono::duration<double>(*robot.planningEnded() - *robot.planningStarted()).count();
+          planned << me << "planned in " << seconds << " s: ";
+        } else {
+          planned << me << "re-planned epoch " << *route_epoch << ": ";
+        }
+        planned << robot.protocol().appliedTurns() << " turns, " << ex.plan().subarea_cells.size()
+                << " cells, route of " << ex.plan().route.size() << " mini-cells; replica digest " << std::hex
+                << ex.plan().replica_digest << std::dec << ", peers' digests differing "
+                << robot.protocol().digestMismatches();
         log.line(planned.str());
-        const auto path = options.out_dir / ("route-" + std::to_string(options.id) + ".csv");
+        // Epoch 0's route is route-K.csv; a re-planned one route-K-epochE.csv.
+        const std::string suffix = *route_epoch == 0 ? "" : "-epoch" + std::to_string(*route_epoch);
+        const auto path = options.out_dir / ("route-" + std::to_string(options.id) + suffix + ".csv");
         std::filesystem::create_directories(options.out_dir);
         const route::RobotRoute routes[] = {{options.id, ex.route()}};
         route::writeRoutesCsvFile(path, mission.grid, routes);
         log.line(me + "route written to " + path.string());
+      }
+      if (phase != RobotPhase::finished) finished_at.reset();
+      if (phase == RobotPhase::dead) {
+        node.flush(kFlushTimeout);
+        robot.leave(Clock::now());
+        log.line(me + "declared dead by the fleet: takes no cells; leaving");
+        return kExitDeclaredDead;
       }
       if (phase == RobotPhase::finished) {
         finished_at = now;

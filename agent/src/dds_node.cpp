@@ -118,6 +118,41 @@ Progress fromDds(const msg::Progress& m) {
   return {m.mission_hash(), m.epoch(), m.robot_id(), m.mini_cells_covered(), fromDds(m.current())};
 }
 
+msg::ReplanAck toDds(const ReplanAck& m) {
+  msg::ReplanAck out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.robot_id(m.robot_id);
+  out.dead_ids(m.dead_ids);
+  out.route_epoch(m.route_epoch);
+  out.planning_complete(m.planning_complete);
+  out.applied_turns(m.applied_turns);
+  out.mini_cells_covered(m.mini_cells_covered);
+  return out;
+}
+ReplanAck fromDds(const msg::ReplanAck& m) {
+  return {m.mission_hash(), m.epoch(),           m.robot_id(),       m.dead_ids(),
+          m.route_epoch(),  m.planning_complete(), m.applied_turns(), m.mini_cells_covered()};
+}
+
+msg::ReplanCommit toDds(const ReplanCommit& m) {
+  msg::ReplanCommit out;
+  out.mission_hash(m.mission_hash);
+  out.epoch(m.epoch);
+  out.coordinator_id(m.coordinator_id);
+  out.dead_ids(m.dead_ids);
+  out.participant_ids(m.participant_ids);
+  out.execution(m.execution);
+  out.keep_turns(m.keep_turns);
+  out.cuts(m.cuts);
+  out.dead_progress(m.dead_progress);
+  return out;
+}
+ReplanCommit fromDds(const msg::ReplanCommit& m) {
+  return {m.mission_hash(), m.epoch(),      m.coordinator_id(), m.dead_ids(),     m.participant_ids(),
+          m.execution(),    m.keep_turns(), m.cuts(),           m.dead_progress()};
+}
+
 msg::CoverageState toDds(const CoverageState& m) {
   msg::CoverageState out;
   out.mission_hash(m.mission_hash);
@@ -246,6 +281,8 @@ struct DdsNode::Impl {
   dds::DataWriter* plans = nullptr;
   dds::DataWriter* progress = nullptr;
   dds::DataWriter* coverage = nullptr;
+  dds::DataWriter* acks = nullptr;
+  dds::DataWriter* commits = nullptr;
   dds::DataReader* heartbeat_reader = nullptr;
   std::string summary;
 
@@ -333,7 +370,13 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   d.reader<msg::ReplicaDigest>(msg::kDigestsTopic, digest);
   d.reader<msg::Plan>(msg::kPlansTopic, plan);
   d.reader<msg::Progress>(msg::kProgressTopic, progress);
+  const dds::TypeSupport ack(new msg::ReplanAckPubSubType());
+  const dds::TypeSupport commit(new msg::ReplanCommitPubSubType());
+  d.reader<msg::ReplanCommit>(msg::kReplanCommitsTopic, commit);
   if (role == DdsRole::robot) {
+    d.reader<msg::ReplanAck>(msg::kReplanAcksTopic, ack);
+    d.acks = d.writer(msg::kReplanAcksTopic, ack);
+    d.commits = d.writer(msg::kReplanCommitsTopic, commit);
     d.reader<msg::NodeChoice>(msg::kChoicesTopic, choice);
     d.heartbeats = d.writer(msg::kHeartbeatsTopic, heartbeat);
     d.choices = d.writer(msg::kChoicesTopic, choice);
@@ -352,12 +395,15 @@ void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>
 void DdsNode::publish(const ReplicaDigest& message) { impl_->write<msg::ReplicaDigest>(impl_->digests, message); }
 void DdsNode::publish(const Plan& message) { impl_->write<msg::Plan>(impl_->plans, message); }
 void DdsNode::publish(const Progress& message) { impl_->write<msg::Progress>(impl_->progress, message); }
+void DdsNode::publish(const ReplanAck& message) { impl_->write<msg::ReplanAck>(impl_->acks, message); }
+void DdsNode::publish(const ReplanCommit& message) { impl_->write<msg::ReplanCommit>(impl_->commits, message); }
 void DdsNode::publish(const CoverageState& message) { impl_->write<msg::CoverageState>(impl_->coverage, message); }
 
 bool DdsNode::flush(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool all = true;
-  for (dds::DataWriter* w : {impl_->choices, impl_->digests, impl_->plans, impl_->progress, impl_->coverage}) {
+  for (dds::DataWriter* w : {impl_->choices, impl_->digests, impl_->plans, impl_->progress, impl_->coverage, impl_->acks,
+                             impl_->commits}) {
     if (w == nullptr) continue;
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     const eprosima::fastrtps::Duration_t wait(std::max(0.0, left));

@@ -7,21 +7,11 @@
 
 namespace dodge::agent {
 
-namespace {
-
-map::CellId startOf(const config::Mission& mission, int robot_id) {
-  const map::RobotStart* robot = config::findRobot(mission, robot_id);
-  if (robot == nullptr) throw std::invalid_argument("Executor: no robot " + std::to_string(robot_id) + " in the mission");
-  return mission.grid.id(robot->cell);
-}
-
-}  // namespace
-
 Executor::Executor(const config::Mission& mission, std::uint64_t mission_hash, std::uint32_t epoch, int robot_id,
-                   std::vector<map::CellId> subarea, std::uint64_t replica_digest)
+                   std::vector<map::CellId> subarea, map::CellId start, std::uint64_t replica_digest)
     : mission_(&mission) {
   std::sort(subarea.begin(), subarea.end());
-  route_ = route::buildStcRoute(mission.grid, subarea, startOf(mission, robot_id));
+  route_ = route::buildStcRoute(mission.grid, subarea, start);
   plan_.mission_hash = mission_hash;
   plan_.epoch = epoch;
   plan_.robot_id = static_cast<std::uint32_t>(robot_id);
@@ -40,8 +30,20 @@ void Executor::start(Transport& transport, Clock::time_point now) {
   publishProgress(transport);
 }
 
+void Executor::pause(Clock::time_point now) {
+  if (paused_) return;
+  paused_ = true;
+  paused_at_ = now;
+}
+
+void Executor::resume(Clock::time_point now) {
+  if (!paused_) return;
+  paused_ = false;
+  started_at_ += now - paused_at_;
+}
+
 void Executor::tick(Transport& transport, Clock::time_point now) {
-  if (!started_ || finished()) return;
+  if (!started_ || paused_ || finished()) return;
   const double seconds = std::chrono::duration<double>(now - started_at_).count();
   const double steps = std::floor(std::max(0.0, seconds) * mission_->execution.speed_cells_per_s);
   const std::size_t reached = std::min(plan_.route.size(), 1 + static_cast<std::size_t>(std::min(steps, 1e15)));

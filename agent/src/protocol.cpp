@@ -5,6 +5,7 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/core/hash.hpp"
+#include "dodge/agent/replan.hpp"
 
 namespace dodge::agent {
 
@@ -79,18 +80,73 @@ Protocol::Protocol(const config::Mission& mission, std::uint64_t mission_hash, i
     : mission_(&checkedMission(mission, my_id)),
       mission_hash_(mission_hash),
       my_id_(my_id),
-      my_index_(indexOf(mission, my_id)),
+      my_mission_index_(indexOf(mission, my_id)),
       incarnation_(incarnation),
+      config_(chooser->envConfig()),
       chooser_(std::move(chooser)),
       transport_(&transport),
-      env_(missionReplica(mission, chooser_->envConfig())),
       peers_(mission.robots.size()) {
-  peers_[static_cast<std::size_t>(my_index_)].heard = true;
-  peers_[static_cast<std::size_t>(my_index_)].incarnation = incarnation_;
-  const long long m = env_.robots();
+  peers_[static_cast<std::size_t>(my_mission_index_)].heard = true;
+  peers_[static_cast<std::size_t>(my_mission_index_)].incarnation = incarnation_;
+  problem_ = missionProblem(mission);
+  resetEpoch();
+}
+
+void Protocol::resetEpoch() {
+  env_ = std::make_unique<policy::CoverageEnv>(*problem_.grid, problem_.starts, problem_.ids, config_);
+  for (std::size_t k = 0; k < problem_.claims.size(); ++k) {
+    for (const map::CellId c : problem_.claims[k]) env_->claim(static_cast<int>(k), c);
+  }
+  my_index_ = -1;
+  for (std::size_t k = 0; k < problem_.ids.size(); ++k) {
+    if (problem_.ids[k] == my_id_) my_index_ = static_cast<int>(k);
+  }
+  applied_cells_.clear();
+  digest_after_.clear();
+  pending_choices_.clear();
+  pending_digests_.clear();
+  const long long m = env_->robots();
   // Each run of m + 1 turns expands at least once (forced expansion), and a robot expands at
   // most once per cell: no plan needs more rounds than this.
-  max_turns_ = ((m + 1) * env_.cells() + 1) * m;
+  max_turns_ = ((m + 1) * env_->cells() + 1) * m;
+}
+
+void Protocol::startEpoch(EpochProblem problem, const ChooserFactory& make_chooser) {
+  problem_ = std::move(problem);
+  epoch_ = problem_.epoch;
+  resetEpoch();
+  chooser_.reset();
+  if (my_index_ >= 0) {
+    chooser_ = make_chooser(*env_, my_index_);
+    for (const map::CellId c : problem_.claims[static_cast<std::size_t>(my_index_)]) chooser_->observe(*env_, my_index_, c);
+  }
+  state_ = ProtocolState::planning;
+  log("epoch " + std::to_string(epoch_) + ": " + std::to_string(problem_.ids.size()) + " robots re-plan " +
+      std::to_string(env_->grid().freeCount()) + " cells" + (my_index_ >= 0 ? "" : "; this robot is not one of them"));
+  // Choices and digests of this epoch that came early.
+  std::vector<NodeChoice> choices;
+  std::vector<ReplicaDigest> digests;
+  for (auto it = future_choices_.begin(); it != future_choices_.end();) {
+    if (it->epoch == epoch_) choices.push_back(*it);
+    it = it->epoch <= epoch_ ? future_choices_.erase(it) : std::next(it);
+  }
+  for (auto it = future_digests_.begin(); it != future_digests_.end();) {
+    if (it->epoch == epoch_) digests.push_back(*it);
+    it = it->epoch <= epoch_ ? future_digests_.erase(it) : std::next(it);
+  }
+  for (const auto& c : choices) onChoice(c, Clock::time_point{});
+  for (const auto& d : digests) onDigest(d, Clock::time_point{});
+  drain();
+}
+
+std::vector<std::pair<int, int>> Protocol::appliedLog() const {
+  std::vector<std::pair<int, int>> log;
+  const int m = env_->robots();
+  for (std::size_t t = 0; t < applied_cells_.size(); ++t) {
+    const int node = applied_cells_[t];
+    log.emplace_back(static_cast<int>(t % static_cast<std::size_t>(m)), node == env_->lazyNode() ? -1 : node);
+  }
+  return log;
 }
 
 std::uint64_t Protocol::rejectedTotal() const {
@@ -109,7 +165,7 @@ void Protocol::reject(Rejection reason, const std::string& detail) {
 }
 
 long long Protocol::turnOf(std::uint32_t round, int index) const {
-  return (static_cast<long long>(round) - 1) * env_.robots() + index;
+  return (static_cast<long long>(round) - 1) * env_->robots() + index;
 }
 
 int Protocol::admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32_t round, std::uint32_t robot_id,
@@ -123,17 +179,25 @@ int Protocol::admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32
                                          std::to_string(mission_hash_));
     return -1;
   }
-  const int index = indexOf(*mission_, static_cast<int>(robot_id));
-  if (index < 0) {
+  if (indexOf(*mission_, static_cast<int>(robot_id)) < 0) {
     reject(Rejection::unknown_robot, from() + ": not a robot of " + mission_->source);
     return -1;
   }
-  if (epoch != 0) {
-    reject(Rejection::other_epoch, from() + ": epoch " + std::to_string(epoch) + ", expected 0");
+  if (epoch != epoch_) {
+    reject(Rejection::other_epoch, from() + ": epoch " + std::to_string(epoch) + ", this robot is in epoch " +
+                                       std::to_string(epoch_));
+    return -1;
+  }
+  int index = -1;
+  for (std::size_t k = 0; k < problem_.ids.size(); ++k) {
+    if (problem_.ids[k] == static_cast<int>(robot_id)) index = static_cast<int>(k);
+  }
+  if (index < 0) {
+    reject(Rejection::unknown_robot, from() + ": not a robot of epoch " + std::to_string(epoch_));
     return -1;
   }
   if (round == 0 || turnOf(round, index) >= max_turns_) {
-    reject(Rejection::stale_round, from() + ": round out of 1.." + std::to_string(max_turns_ / env_.robots()));
+    reject(Rejection::stale_round, from() + ": round out of 1.." + std::to_string(max_turns_ / env_->robots()));
     return -1;
   }
   return index;
@@ -154,7 +218,7 @@ void Protocol::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
   // Liveness and incarnations are recorded for the dead-peer layer; a changed incarnation (a
   // restart) is where it will take over.
   Peer& peer = peers_[static_cast<std::size_t>(index)];
-  if (index != my_index_) {
+  if (index != my_mission_index_) {
     peer.heard = true;
     peer.incarnation = message.incarnation;
     peer.last_heard = now;
@@ -163,18 +227,28 @@ void Protocol::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
   drain();
 }
 
+bool Protocol::holdForLater(std::uint64_t mission_hash, std::uint32_t epoch) const {
+  // A later epoch's messages may come before its commit (other topics): kept, a bounded number.
+  return mission_hash == mission_hash_ && epoch > epoch_ && epoch <= epoch_ + kEpochsAhead &&
+         future_choices_.size() + future_digests_.size() < kMaxHeld;
+}
+
 void Protocol::onChoice(const NodeChoice& message, Clock::time_point /*now*/) {
+  if (holdForLater(message.mission_hash, message.epoch)) {
+    future_choices_.push_back(message);
+    return;
+  }
   const int index = admit(message.mission_hash, message.epoch, message.round, message.robot_id, "choice");
   if (index < 0) return;
   const auto from = [&] {
     return "choice from robot " + std::to_string(message.robot_id) + " round " + std::to_string(message.round);
   };
-  if (message.cell < kCellLazy || message.cell >= env_.cells()) {
+  if (message.cell < kCellLazy || message.cell >= env_->cells()) {
     reject(Rejection::cell_out_of_range, from() + ": cell " + std::to_string(message.cell) + ", expected -1 (lazy) or 0.." +
-                                             std::to_string(env_.cells() - 1));
+                                             std::to_string(env_->cells() - 1));
     return;
   }
-  const int node = message.cell == kCellLazy ? env_.lazyNode() : message.cell;
+  const int node = message.cell == kCellLazy ? env_->lazyNode() : message.cell;
   const long long turn = turnOf(message.round, index);
   const auto applied = static_cast<long long>(applied_cells_.size());
   const auto pending = pending_choices_.find(turn);
@@ -194,8 +268,8 @@ void Protocol::onChoice(const NodeChoice& message, Clock::time_point /*now*/) {
     reject(Rejection::conflicting_choice, from() + ": claims this robot's own choice, which it has not made");
     return;
   }
-  if (env_.done()) {
-    reject(Rejection::stale_round, from() + ": planning ended at round " + std::to_string(env_.round()));
+  if (env_->done()) {
+    reject(Rejection::stale_round, from() + ": planning ended at round " + std::to_string(env_->round()));
     return;
   }
   pending_choices_.emplace(turn, node);
@@ -203,6 +277,10 @@ void Protocol::onChoice(const NodeChoice& message, Clock::time_point /*now*/) {
 }
 
 void Protocol::onDigest(const ReplicaDigest& message, Clock::time_point /*now*/) {
+  if (holdForLater(message.mission_hash, message.epoch)) {
+    future_digests_.push_back(message);
+    return;
+  }
   const int index = admit(message.mission_hash, message.epoch, message.round, message.robot_id, "digest");
   if (index < 0) return;
   const long long turn = turnOf(message.round, index);
@@ -229,9 +307,10 @@ void Protocol::setActivity(std::uint8_t heartbeat_state, std::uint32_t mini_cell
 void Protocol::leave(Clock::time_point /*now*/) { publishBeat(heartbeat_state::kLeaving); }
 
 void Protocol::beatNow() {
-  publishBeat(state_ == ProtocolState::joining    ? heartbeat_state::kJoining
-              : state_ == ProtocolState::planning ? heartbeat_state::kPlanning
-                                                  : activity_state_);
+  // A robot that does not take part in the epoch being planned goes on driving: it says so.
+  publishBeat(state_ == ProtocolState::joining                        ? heartbeat_state::kJoining
+              : state_ == ProtocolState::planning && participating() ? heartbeat_state::kPlanning
+                                                                      : activity_state_);
 }
 
 std::vector<int> Protocol::unheardRobots() const {
@@ -249,7 +328,7 @@ void Protocol::publishBeat(std::uint8_t state) {
   beat.sequence_number = heartbeat_sequence_++;
   beat.state = state;
   beat.mission_hash = mission_hash_;
-  beat.epoch = 0;
+  beat.epoch = epoch_;
   beat.mini_cells_covered = mini_cells_covered_;
   transport_->publish(beat);
 }
@@ -265,16 +344,16 @@ void Protocol::tick(Clock::time_point now) {
 }
 
 bool Protocol::legal(int robot, int node) {
-  if (node == env_.lazyNode()) return true;
-  env_.candidates(robot, candidates_);
+  if (node == env_->lazyNode()) return true;
+  env_->candidates(robot, candidates_);
   return std::binary_search(candidates_.begin(), candidates_.end(), node);
 }
 
 void Protocol::apply(int robot, int node) {
-  env_.step(node);
-  chooser_->observe(env_, robot, node);
+  env_->step(node);
+  if (chooser_) chooser_->observe(*env_, robot, node);
   applied_cells_.push_back(node);
-  digest_after_.push_back(replicaDigest(env_));
+  digest_after_.push_back(replicaDigest(*env_));
   const long long turn = static_cast<long long>(digest_after_.size()) - 1;
   const auto [first, last] = pending_digests_.equal_range(turn);
   for (auto it = first; it != last; ++it) checkDigest(turn, it->second.digest, it->second.robot_id);
@@ -288,25 +367,27 @@ void Protocol::drain() {
     log("every robot of " + mission_->source + " heard: planning");
   }
   // Turns in (round, id) order; a dead robot's turns will be skipped here by the dead-peer layer.
-  while (state_ == ProtocolState::planning && !env_.done()) {
-    const int robot = env_.currentRobot();
+  while (state_ == ProtocolState::planning && !env_->done()) {
+    const int robot = env_->currentRobot();
     const long long turn = static_cast<long long>(applied_cells_.size());
-    const std::uint32_t round = static_cast<std::uint32_t>(env_.round());
-    if (robot == my_index_) {
-      const int node = chooser_->choose(env_, robot);
+    const std::uint32_t round = static_cast<std::uint32_t>(env_->round());
+    if (robot == my_index_ && my_index_ >= 0) {
+      const int node = chooser_->choose(*env_, robot);
       if (!legal(robot, node)) {
         throw std::logic_error("robot " + std::to_string(my_id_) + ": the choice policy chose node " +
                                std::to_string(node) + ", not a candidate");
       }
       NodeChoice choice;
       choice.mission_hash = mission_hash_;
+      choice.epoch = epoch_;
       choice.round = round;
       choice.robot_id = static_cast<std::uint32_t>(my_id_);
-      choice.cell = node == env_.lazyNode() ? kCellLazy : node;
+      choice.cell = node == env_->lazyNode() ? kCellLazy : node;
       transport_->publish(choice);
       apply(robot, node);
       ReplicaDigest digest;
       digest.mission_hash = mission_hash_;
+      digest.epoch = epoch_;
       digest.round = round;
       digest.robot_id = choice.robot_id;
       digest.digest = digest_after_.back();
@@ -318,17 +399,17 @@ void Protocol::drain() {
     const int node = it->second;
     pending_choices_.erase(it);
     if (!legal(robot, node)) {
-      reject(Rejection::illegal_cell, "choice from robot " + std::to_string(env_.id(robot)) + " round " +
+      reject(Rejection::illegal_cell, "choice from robot " + std::to_string(env_->id(robot)) + " round " +
                                           std::to_string(round) + ": node " + std::to_string(node) +
                                           " is not one of its candidates");
       break;  // a later, legal choice for this turn may still come
     }
     apply(robot, node);
   }
-  if (state_ == ProtocolState::planning && env_.done()) {
+  if (state_ == ProtocolState::planning && env_->done()) {
     state_ = ProtocolState::planned;
     pending_choices_.clear();
-    log("planned: full coverage after round " + std::to_string(env_.round()));
+    log("planned epoch " + std::to_string(epoch_) + ": full coverage after round " + std::to_string(env_->round()));
   }
 }
 

@@ -84,7 +84,7 @@ std::string routeProblem(const map::CellGrid& grid, const std::vector<agent::Min
     seen[index] = true;
     if (k > 0 && !adjacent(route[k - 1], m)) return at + ": not a 4-neighbour of route[" + std::to_string(k - 1) + "]";
   }
-  if (!route.empty() && cellOf(grid, route[0]) != start) {
+  if (!route.empty() && start >= 0 && cellOf(grid, route[0]) != start) {
     const map::Cell s = grid.cell(start);
     return "route[0] = " + str(route[0]) + ": not in the start cell (" + std::to_string(s.row) + ", " +
            std::to_string(s.col) + ")";
@@ -156,6 +156,10 @@ void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point n
   } else if (robot.heard && message.sequence_number <= robot.sequence_number) {
     return;  // repeated or overtaken by a newer one
   }
+  if (robot.dead && !robot.came_back && message.state != hs::kLeaving && now > robot.declared) {
+    robot.came_back = true;
+    if (log_) log_("monitor: robot " + std::to_string(robot.id) + " was declared dead and is heard again: it takes no cells");
+  }
   robot.heard = true;
   robot.incarnation = message.incarnation;
   robot.sequence_number = message.sequence_number;
@@ -174,7 +178,9 @@ std::string FleetView::planProblem(const agent::Plan& plan, int index) const {
   if (plan.route.empty()) return "empty subarea";
   std::vector<bool> in_subarea(static_cast<std::size_t>(grid.size()), false);
   for (const std::int32_t c : plan.subarea_cells) in_subarea[static_cast<std::size_t>(c)] = true;
-  return routeProblem(grid, plan.route, in_subarea, grid.id(robots_[static_cast<std::size_t>(index)].start));
+  // A re-planned route starts where the robot stood when re-planning began.
+  const map::CellId start = plan.epoch == 0 ? grid.id(robots_[static_cast<std::size_t>(index)].start) : -1;
+  return routeProblem(grid, plan.route, in_subarea, start);
 }
 
 void FleetView::onPlan(const agent::Plan& message, Clock::time_point now) {
@@ -197,12 +203,12 @@ void FleetView::onPlan(const agent::Plan& message, Clock::time_point now) {
     reject(MonitorRejection::conflicting_plan, from() + ": differs from the plan of that epoch already taken in");
     return;
   }
-  if (robot.has_plan) drive(robot, 0, robot.covered, -1);
+  // What the robot drove on its earlier route stays covered: drive counts only grow.
   robot.has_plan = true;
   robot.plan = message;
   robot.covered = 0;
   robot.current = {};
-  notePlanChange();
+  notePlanChange(now);
   accepted(now);
   if (robot.early && robot.early->epoch <= message.epoch) {
     const agent::Progress early = *robot.early;
@@ -272,27 +278,47 @@ int FleetView::driveCount(map::MiniCell m) const {
 }
 
 // Plans change a few times per mission, so the partition metrics are recomputed here whole.
-void FleetView::notePlanChange() {
+// Dead robots' plans are left out: their cells went to others.
+void FleetView::notePlanChange(Clock::time_point now) {
   plan::Partition partition;
   newest_epoch_ = 0;
+  bool all_planned = true;
   for (const auto& r : robots_) {
+    if (r.dead) continue;
     partition.subareas.push_back({std::vector<map::CellId>(r.plan.subarea_cells.begin(), r.plan.subarea_cells.end())});
     if (r.has_plan) newest_epoch_ = std::max(newest_epoch_, r.plan.epoch);
+    all_planned = all_planned && r.has_plan;
   }
   const plan::Metrics metrics = plan::computeMetrics(mission_->grid, partition);  // cells checked by planProblem
   overlap_ = metrics.overlap_cells;
-  const bool all_planned = plannedCount() == static_cast<int>(robots_.size());
-  ratio_ = all_planned ? metrics.ratio : 0.0;
-  replicas_agree_ = all_planned && std::all_of(robots_.begin(), robots_.end(), [&](const RobotView& r) {
-                      return r.plan.epoch == newest_epoch_ && r.plan.replica_digest == robots_[0].plan.replica_digest;
-                    });
+  // Re-planned subareas cover only what was left, so the balance is that of the first plan.
+  ratio_ = all_planned && replans_.empty() ? metrics.ratio : (replans_.empty() ? 0.0 : ratio_);
+  // Robots that planned in the same epoch planned on the same replica.
+  replicas_agree_ = all_planned;
+  for (const auto& a : robots_) {
+    for (const auto& b : robots_) {
+      if (a.dead || b.dead || !a.has_plan || !b.has_plan || a.plan.epoch != b.plan.epoch) continue;
+      replicas_agree_ = replicas_agree_ && a.plan.replica_digest == b.plan.replica_digest;
+    }
+  }
+  for (auto& replan : replans_) {
+    if (replan.replan_s) continue;
+    bool all = true;
+    for (const auto id : replan.commit.participant_ids) {
+      const int k = indexOfRobot(id);
+      const RobotView& r = robots_[static_cast<std::size_t>(k)];
+      all = all && (r.dead || (r.has_plan && r.plan.epoch >= replan.commit.epoch));
+    }
+    if (all) replan.replan_s = std::chrono::duration<double>(now - replan.committed).count();
+  }
 }
 
 bool FleetView::alive(const RobotView& robot, Clock::time_point now) const {
-  return robot.heard && now - robot.last_heard < std::chrono::milliseconds(mission_->timing.dead_after_ms);
+  return !robot.dead && robot.heard && now - robot.last_heard < std::chrono::milliseconds(mission_->timing.dead_after_ms);
 }
 
 std::uint8_t FleetView::reportedState(const RobotView& robot, Clock::time_point now) const {
+  if (robot.dead) return hs::kDeadDeclared;
   if (robot.heard && !alive(robot, now) && robot.state != hs::kLeaving) return hs::kDeadDeclared;
   return robot.state;
 }
@@ -312,8 +338,50 @@ double FleetView::coverageFraction() const {
 
 bool FleetView::allFinished() const {
   return std::all_of(robots_.begin(), robots_.end(), [](const RobotView& r) {
-    return (r.heard && r.state == hs::kDone) || (r.has_plan && r.covered == r.plan.route.size());
+    return r.dead || (r.heard && r.state == hs::kDone) || (r.has_plan && r.covered == r.plan.route.size());
   });
+}
+
+void FleetView::onCommit(const agent::ReplanCommit& message, Clock::time_point now) {
+  if (message.mission_hash != mission_hash_) {
+    reject(MonitorRejection::other_mission, "replan commit epoch " + std::to_string(message.epoch) + ": mission hash " +
+                                                std::to_string(message.mission_hash));
+    return;
+  }
+  for (const auto& r : replans_) {
+    if (r.commit == message) return;  // re-delivered
+  }
+  std::vector<int> dead;
+  for (const auto id : message.dead_ids) {
+    const int k = indexOfRobot(id);
+    if (k < 0) {
+      reject(MonitorRejection::unknown_robot, "replan commit epoch " + std::to_string(message.epoch) + ": dead robot " +
+                                                  std::to_string(id) + " is not in the mission");
+      return;
+    }
+    dead.push_back(k);
+  }
+  replans_.push_back({message, now, std::nullopt});
+  for (const int k : dead) {
+    RobotView& r = robots_[static_cast<std::size_t>(k)];
+    if (r.dead) continue;
+    r.dead = true;
+    r.declared = now;
+    r.detection_s = r.heard ? std::chrono::duration<double>(now - r.last_heard).count() : 0.0;
+    if (log_) {
+      log_("monitor: robot " + std::to_string(r.id) + " declared dead (epoch " + std::to_string(message.epoch) + ", " +
+           std::to_string(r.detection_s) + " s after its last heartbeat)");
+    }
+  }
+  notePlanChange(now);
+  accepted(now);
+}
+
+int FleetView::indexOfRobot(std::uint32_t id) const {
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    if (static_cast<std::uint32_t>(robots_[k].id) == id) return static_cast<int>(k);
+  }
+  return -1;
 }
 
 agent::CoverageState FleetView::coverageState(Clock::time_point now) const {

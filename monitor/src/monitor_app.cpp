@@ -80,7 +80,7 @@ TerminalStyle terminalStyle() {
 bool fleetGone(const FleetView& view, Clock::time_point now) {
   for (const RobotView& r : view.robots()) {
     if (!r.heard) return false;
-    if (view.alive(r, now) && r.state != agent::heartbeat_state::kLeaving) return false;
+    if (!r.dead && view.alive(r, now) && r.state != agent::heartbeat_state::kLeaving) return false;
   }
   return true;
 }
@@ -132,6 +132,7 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
             if constexpr (std::is_same_v<M, agent::Heartbeat>) view.onHeartbeat(message, now);
             else if constexpr (std::is_same_v<M, agent::Plan>) view.onPlan(message, now);
             else if constexpr (std::is_same_v<M, agent::Progress>) view.onProgress(message, now);
+            else if constexpr (std::is_same_v<M, agent::ReplanCommit>) view.onCommit(message, now);
           },
           m);
     }

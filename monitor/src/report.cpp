@@ -23,6 +23,9 @@ nlohmann::json robotJson(const FleetView& view, const RobotView& r, Clock::time_
   j["state_name"] = stateName(view.reportedState(r, now));
   j["incarnation"] = r.incarnation;
   j["restarts"] = r.restarts;
+  j["dead"] = r.dead;
+  j["detection_s"] = r.dead ? nlohmann::json(r.detection_s) : nlohmann::json(nullptr);
+  j["came_back"] = r.came_back;
   j["seconds_since_heard"] =
       r.heard ? nlohmann::json(std::chrono::duration<double>(now - r.last_heard).count()) : nlohmann::json(nullptr);
   j["has_plan"] = r.has_plan;
@@ -79,6 +82,15 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
   j["rejected"] = rejectedJson(view);
   j["rejected_total"] = view.rejectedTotal();
   j["restarts"] = view.restarts();
+  j["replans"] = nlohmann::json::array();
+  for (const auto& r : view.replans()) {
+    j["replans"].push_back({{"epoch", r.commit.epoch},
+                            {"coordinator", r.commit.coordinator_id},
+                            {"kind", r.commit.execution ? "execution" : "planning"},
+                            {"dead", r.commit.dead_ids},
+                            {"participants", r.commit.participant_ids},
+                            {"replan_s", r.replan_s ? nlohmann::json(*r.replan_s) : nlohmann::json(nullptr)}});
+  }
   return j;
 }
 

@@ -127,21 +127,34 @@ void CoverageEnv::applyCell(int robot, map::CellId cell) {
   chosen_[static_cast<std::size_t>(robot)].push_back(cell);
 }
 
+bool CoverageEnv::isCandidate(int robot, int node) const {
+  if (node < 0 || node >= cells() || !grid_->isFree(node) || holds(robot, node)) return false;
+  for (map::CellId nb : graph_.neighbours(node)) {
+    if (nb != map::kNoCell && holds(robot, nb)) return true;
+  }
+  return false;
+}
+
 void CoverageEnv::step(int node) {
   if (done_) throw std::invalid_argument("step: the episode has ended");
   const int robot = currentRobot();
   if (node != lazyNode()) {
-    bool adjacent = false;
-    if (node >= 0 && node < cells() && grid_->isFree(node) && !holds(robot, node)) {
-      for (map::CellId nb : graph_.neighbours(node)) adjacent = adjacent || (nb != map::kNoCell && holds(robot, nb));
-    }
-    if (!adjacent) {
+    if (!isCandidate(robot, node)) {
       throw std::invalid_argument("step: robot " + std::to_string(id(robot)) + ": node " + std::to_string(node) +
                                   " is not one of its candidates");
     }
     applyCell(robot, node);
   }
   advanceTurn();
+}
+
+void CoverageEnv::claim(int robot, map::CellId cell) {
+  if (robot < 0 || robot >= robots() || !isCandidate(robot, cell)) {
+    throw std::invalid_argument("claim: robot index " + std::to_string(robot) + ": cell " + std::to_string(cell) +
+                                " is not one of its candidates");
+  }
+  applyCell(robot, cell);
+  if (!config_.training_horizon && fullCoverage()) done_ = true;
 }
 
 void CoverageEnv::advanceTurn() {

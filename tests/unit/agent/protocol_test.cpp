@@ -141,6 +141,8 @@ struct Recorder final : Transport {
   void publish(const ReplicaDigest& m) override { digests.push_back(m); }
   void publish(const Plan& m) override { plans.push_back(m); }
   void publish(const Progress& m) override { progress.push_back(m); }
+  void publish(const ReplanAck&) override {}
+  void publish(const ReplanCommit&) override {}
   std::vector<Heartbeat> beats;
   std::vector<NodeChoice> choices;
   std::vector<ReplicaDigest> digests;
@@ -195,7 +197,8 @@ TEST(Protocol, BadMessagesAreCountedByReasonAndNeverTouchTheReplica) {
   const int far = env.start(0);  // robot 0's start: never a candidate of robot 2
   expectRejected(Rejection::unknown_robot, NodeChoice{hash, 0, 1, 9, far}, "robot 1: dropped (unknown robot): choice from robot 9");
   expectRejected(Rejection::other_mission, NodeChoice{hash + 1, 0, 1, 2, far}, "mission hash");
-  expectRejected(Rejection::other_epoch, NodeChoice{hash, 3, 1, 2, far}, "epoch 3, expected 0");
+  // A later epoch is held until its commit, but not one further ahead than any mission runs.
+  expectRejected(Rejection::other_epoch, NodeChoice{hash, 100, 1, 2, far}, "epoch 100, this robot is in epoch 0");
   expectRejected(Rejection::cell_out_of_range, NodeChoice{hash, 0, 1, 2, cells}, "cell 64, expected -1 (lazy) or 0..63");
   expectRejected(Rejection::cell_out_of_range, NodeChoice{hash, 0, 1, 2, -2}, "");
   expectRejected(Rejection::illegal_cell, NodeChoice{hash, 0, 1, 2, far}, "is not one of its candidates");

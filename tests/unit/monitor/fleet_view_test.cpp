@@ -210,7 +210,7 @@ TEST(FleetView, OverlapAndRatioMatchTheMetricsOfTheSamePartition) {
   }
 }
 
-TEST(FleetView, ReplicasAgreeOnlyWhenEveryRobotHasANewestEpochPlanWithOneDigest) {
+TEST(FleetView, ReplicasAgreeWhenEveryRobotHasAPlanAndPlansOfOneEpochShareADigest) {
   Fleet f;
   for (int k = 0; k < kRobots - 1; ++k) f.view.onPlan(f.plans[static_cast<std::size_t>(k)], f.now);
   EXPECT_FALSE(f.view.replicasAgree()) << "robot 3 has no plan";
@@ -223,12 +223,13 @@ TEST(FleetView, ReplicasAgreeOnlyWhenEveryRobotHasANewestEpochPlanWithOneDigest)
   g.sendPlans();
   EXPECT_FALSE(g.view.replicasAgree()) << "robot 2's digest differs";
 
-  // Robot 0 moves on to epoch 1: the others' epoch-0 plans no longer count as agreeing.
-  f.view.onPlan(f.makePlan(0, f.partition.subareas[0].cells, 1), f.now);
+  // A re-planning epoch among robots 0 and 1: plans are compared within an epoch (robots that
+  // did not take part keep their epoch-0 plans).
+  f.view.onPlan(f.makePlan(0, f.partition.subareas[0].cells, 1, kDigest + 5), f.now);
   EXPECT_EQ(f.view.epoch(), 1U);
-  EXPECT_FALSE(f.view.replicasAgree());
-  for (int k = 1; k < kRobots; ++k) f.view.onPlan(f.makePlan(k, f.partition.subareas[static_cast<std::size_t>(k)].cells, 1), f.now);
   EXPECT_TRUE(f.view.replicasAgree());
+  f.view.onPlan(f.makePlan(1, f.partition.subareas[1].cells, 1, kDigest + 6), f.now);
+  EXPECT_FALSE(f.view.replicasAgree()) << "robots 0 and 1 planned epoch 1 on different replicas";
   EXPECT_EQ(f.view.coverageState(f.now).epoch, 1U);
 }
 
@@ -490,7 +491,8 @@ TEST(FleetView, GoodMessagesStillGoInAfterBadOnes) {
   EXPECT_EQ(rejected["bad_progress"], 1);
 }
 
-TEST(FleetView, ANewerEpochReplacesThePlanAndResetsItsProgressAnOlderOneIsDropped) {
+// A re-planned route replaces the robot's plan; what it drove before stays covered.
+TEST(FleetView, ANewerEpochReplacesThePlanKeepsWhatWasDrivenAndAnOlderOneIsDropped) {
   Fleet f;
   f.sendPlans();
   f.view.onProgress(progressAt(f.plans[0], 8), f.now);
@@ -501,19 +503,21 @@ TEST(FleetView, ANewerEpochReplacesThePlanAndResetsItsProgressAnOlderOneIsDroppe
   EXPECT_EQ(f.view.rejectedTotal(), 0U);
 
   const agent::Plan newer = f.makePlan(0, f.partition.subareas[0].cells, 1, kDigest + 7);
+  ASSERT_EQ(newer.route, f.plans[0].route);  // the same cells and start: the same route
   f.view.onPlan(newer, f.now);
   EXPECT_EQ(f.view.robots()[0].plan, newer);
   EXPECT_EQ(f.view.robots()[0].covered, 0U);
-  EXPECT_EQ(f.view.coveredMiniCells(), 4);
-  EXPECT_EQ(f.view.coveredMiniCells(), unionOfPrefixes(f.view));
+  EXPECT_EQ(f.view.coveredMiniCells(), 12);
 
   f.view.onPlan(f.plans[0], f.now);
   f.view.onProgress(progressAt(f.plans[0], 10), f.now);
   EXPECT_EQ(f.view.rejected(MonitorRejection::stale_epoch), 2U);
   EXPECT_EQ(f.view.robots()[0].plan, newer);
-  EXPECT_EQ(f.view.coveredMiniCells(), 4);
-  f.view.onProgress(progressAt(newer, 3), f.now);
-  EXPECT_EQ(f.view.coveredMiniCells(), 7);
+  EXPECT_EQ(f.view.coveredMiniCells(), 12);
+  f.view.onProgress(progressAt(newer, 3), f.now);  // driven already
+  EXPECT_EQ(f.view.coveredMiniCells(), 12);
+  f.view.onProgress(progressAt(newer, 10), f.now);  // two new mini-cells
+  EXPECT_EQ(f.view.coveredMiniCells(), 14);
 }
 
 TEST(FleetView, ProgressOvertakenByANewerOneIsIgnored) {
@@ -668,6 +672,54 @@ TEST(Report, WriteReportWritesBothFiles) {
   };
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "report.json")), reportJson(f.view, f.now));
   EXPECT_EQ(slurp(dir / "report.svg"), reportSvg(f.view));
+}
+
+}  // namespace
+}  // namespace dodge::monitor
+
+namespace dodge::monitor {
+namespace {
+
+// A commit declares robots dead: they stop counting as alive or unfinished, the detection and
+// re-planning latencies are measured, and a dead robot heard again is shown as come back.
+TEST(FleetView, ACommitDeclaresRobotsDeadAndTheReplanIsTimed) {
+  Fleet f;
+  f.sendPlans();
+  f.beatAll(0);
+  agent::ReplanCommit commit;
+  commit.mission_hash = f.hash;
+  commit.epoch = 1;
+  commit.coordinator_id = 0;
+  commit.dead_ids = {2};
+  commit.participant_ids = {0, 1};
+  commit.execution = true;
+  commit.cuts = {1, 1};
+  commit.dead_progress = {0};
+  const auto declared = f.now + milliseconds(1200);
+  f.view.onCommit(commit, declared);
+  const RobotView& r2 = f.view.robots()[2];
+  EXPECT_TRUE(r2.dead);
+  EXPECT_NEAR(r2.detection_s, 1.2, 1e-9);
+  EXPECT_FALSE(f.view.alive(r2, declared));
+  EXPECT_EQ(f.view.coverageState(declared).state[2], hs::kDeadDeclared);
+  ASSERT_EQ(f.view.replans().size(), 1U);
+  EXPECT_FALSE(f.view.replans()[0].replan_s.has_value());
+  f.view.onPlan(f.makePlan(0, f.partition.subareas[0].cells, 1), declared + milliseconds(100));
+  EXPECT_FALSE(f.view.replans()[0].replan_s.has_value()) << "robot 1 has not re-planned yet";
+  f.view.onPlan(f.makePlan(1, f.partition.subareas[1].cells, 1), declared + milliseconds(300));
+  ASSERT_TRUE(f.view.replans()[0].replan_s.has_value());
+  EXPECT_NEAR(*f.view.replans()[0].replan_s, 0.3, 1e-9);
+  f.view.onCommit(commit, declared + milliseconds(400));  // re-delivered
+  EXPECT_EQ(f.view.replans().size(), 1U);
+  EXPECT_FALSE(r2.came_back);
+  f.view.onHeartbeat(f.beat(2, 1), declared + milliseconds(500));
+  EXPECT_TRUE(r2.came_back);
+  EXPECT_FALSE(f.view.alive(r2, declared + milliseconds(500)));
+  const nlohmann::json j = reportJson(f.view, declared + milliseconds(500));
+  EXPECT_EQ(j["robots"][2]["dead"], true);
+  EXPECT_EQ(j["robots"][2]["came_back"], true);
+  EXPECT_EQ(j["replans"][0]["kind"], "execution");
+  EXPECT_EQ(j["replans"][0]["dead"], nlohmann::json::array({2}));
 }
 
 }  // namespace

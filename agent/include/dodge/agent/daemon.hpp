@@ -19,6 +19,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;          // bad mission, policy, profile; DDS set-up failed
 inline constexpr int kExitUsage = 2;          // bad command line
 inline constexpr int kExitStartTimeout = 3;   // not every robot of the mission was heard in time
+inline constexpr int kExitDeclaredDead = 4;   // the fleet declared this robot dead: it took no more cells
 inline constexpr int kExitSignalBase = 128;   // + the signal that stopped it before it finished
 
 struct AgentOptions {

@@ -43,8 +43,9 @@ DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& re
                                   const std::filesystem::path& loopback_default);
 
 enum class DdsRole {
-  robot,    // writes heartbeats, choices, digests, plans, progress; reads all of them
-  monitor,  // writes coverage state; reads heartbeats, digests, plans, progress
+  robot,    // writes heartbeats, choices, digests, plans, progress, replan acks and commits;
+            // reads all of them
+  monitor,  // writes coverage state; reads heartbeats, digests, plans, progress, replan commits
 };
 
 class DdsNode final : public Transport {
@@ -62,6 +63,8 @@ class DdsNode final : public Transport {
   void publish(const ReplicaDigest& message) override;
   void publish(const Plan& message) override;
   void publish(const Progress& message) override;
+  void publish(const ReplanAck& message) override;
+  void publish(const ReplanCommit& message) override;
   void publish(const CoverageState& message);
 
   // Waits up to `timeout` until every matched reader has acknowledged everything this node's

@@ -19,12 +19,12 @@ namespace dodge::agent {
 
 class Executor {
  public:
-  // Builds the route through `subarea` (this robot's cells of the final replica) from the
-  // robot's start cell. `mission` must outlive the executor. Throws std::invalid_argument when
+  // Builds the route through `subarea` (this robot's cells of the final replica) from `start`
+  // (its start cell in the mission, or where it stood when re-planning began). `mission` must outlive the executor. Throws std::invalid_argument when
   // the subarea is not a connected set of free cells holding the start (a replica that the
   // environment's rules built always is).
   Executor(const config::Mission& mission, std::uint64_t mission_hash, std::uint32_t epoch, int robot_id,
-           std::vector<map::CellId> subarea, std::uint64_t replica_digest);
+           std::vector<map::CellId> subarea, map::CellId start, std::uint64_t replica_digest);
 
   const Plan& plan() const { return plan_; }
   const route::Route& route() const { return route_; }
@@ -33,6 +33,11 @@ class Executor {
   void start(Transport& transport, Clock::time_point now);
   // Moves along the route as far as the time allows and publishes a Progress when it moved.
   void tick(Transport& transport, Clock::time_point now);
+
+  // Stops driving (re-planning) and goes on from where it stopped.
+  void pause(Clock::time_point now);
+  void resume(Clock::time_point now);
+  bool paused() const { return paused_; }
 
   bool started() const { return started_; }
   bool finished() const { return started_ && covered_ == plan_.route.size(); }
@@ -46,7 +51,9 @@ class Executor {
   route::Route route_;
   Plan plan_;
   bool started_ = false;
-  Clock::time_point started_at_{};
+  Clock::time_point started_at_{};  // moved on by the time spent paused
+  bool paused_ = false;
+  Clock::time_point paused_at_{};
   std::size_t covered_ = 0;
 };
 

@@ -19,9 +19,11 @@
 namespace dodge::agent {
 
 struct BusOptions {
-  std::uint64_t seed = 1;              // for reordering and duplicates
+  std::uint64_t seed = 1;              // for reordering, duplicates, drops and delays
   bool reorder = false;                // shuffle each endpoint's batch before delivery
   double duplicate_probability = 0.0;  // each delivery is repeated with this probability
+  double heartbeat_drop_probability = 0.0;  // heartbeats are best effort: each copy may be lost
+  int max_delay = 0;                   // each copy waits 0..max_delay extra deliverAll calls
 };
 
 class MemoryBus {
@@ -47,6 +49,13 @@ class MemoryBus {
   // by endpoint in index order, each batch in publication order unless reordered. Returns the
   // number of deliveries made.
   std::size_t deliverAll(Clock::time_point now);
+  // Endpoint k's process dies: nothing more is sent from or to it, and each of its messages
+  // still queued for another endpoint is lost with `lose_probability` (a reliable writer that
+  // dies takes unacknowledged samples with it).
+  void kill(int k, double lose_probability);
+  // Endpoint k stops taking deliveries (a stopped process) and gets what waited when resumed.
+  void hold(int k, bool held);
+
   // Messages waiting, over all endpoints.
   std::size_t queued() const;
   // Messages published so far, over all endpoints (each counted once).
@@ -60,7 +69,14 @@ class MemoryBus {
   Rng rng_;
   std::vector<std::unique_ptr<Endpoint>> endpoints_;
   std::vector<Handler> receivers_;
-  std::vector<std::vector<Message>> queues_;
+  struct Queued {
+    Message message;
+    int from = 0;
+    int wait = 0;  // deliverAll calls left before delivery
+  };
+  std::vector<std::vector<Queued>> queues_;
+  std::vector<std::uint8_t> dead_;
+  std::vector<std::uint8_t> held_;
   std::size_t published_ = 0;
 };
 

@@ -101,7 +101,35 @@ struct CoverageState {
   friend bool operator==(const CoverageState&, const CoverageState&) = default;
 };
 
+// A robot stopped for re-planning epoch `epoch` after the deaths in `dead_ids` (replan.hpp).
+struct ReplanAck {
+  std::uint64_t mission_hash = 0;
+  std::uint32_t epoch = 0;
+  std::uint32_t robot_id = 0;
+  std::vector<std::uint32_t> dead_ids;  // ascending
+  std::uint32_t route_epoch = 0;
+  bool planning_complete = false;
+  std::uint32_t applied_turns = 0;
+  std::uint32_t mini_cells_covered = 0;
+  friend bool operator==(const ReplanAck&, const ReplanAck&) = default;
+};
+
+// The coordinator's decision for epoch `epoch` (replan.hpp); cuts parallel to participant_ids,
+// dead_progress to dead_ids.
+struct ReplanCommit {
+  std::uint64_t mission_hash = 0;
+  std::uint32_t epoch = 0;
+  std::uint32_t coordinator_id = 0;
+  std::vector<std::uint32_t> dead_ids;
+  std::vector<std::uint32_t> participant_ids;
+  bool execution = false;
+  std::uint32_t keep_turns = 0;
+  std::vector<std::uint32_t> cuts;
+  std::vector<std::uint32_t> dead_progress;
+  friend bool operator==(const ReplanCommit&, const ReplanCommit&) = default;
+};
+
 // Any message a robot receives, as queued by a transport for the robot's one thread.
-using Message = std::variant<Heartbeat, NodeChoice, ReplicaDigest, Plan, Progress>;
+using Message = std::variant<Heartbeat, NodeChoice, ReplicaDigest, Plan, Progress, ReplanAck, ReplanCommit>;
 
 }  // namespace dodge::agent

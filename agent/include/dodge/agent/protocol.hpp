@@ -8,10 +8,10 @@
 // replica is the same; a ReplicaDigest after each own choice lets peers and the monitor check.
 //
 // Lifecycle: joining (waiting to hear every robot of the mission with the same mission hash)
-// -> planning (rounds) -> planned (full coverage on the replica). Epoch 0 only: re-planning
-// after a death, and the peer timeouts that trigger it, are a later layer. Its hook is
-// onHeartbeat (liveness and incarnations are recorded per robot in peers_) and the turn order
-// in drain(), which is where a dead robot's turns would be skipped.
+// -> planning (rounds) -> planned (full coverage on the replica). After a death the robot
+// (robot.hpp) starts a re-planning epoch (replan.hpp) with startEpoch: the same rounds among that
+// epoch's participants on that epoch's cells; a robot not taking part keeps its replica idle.
+// Messages of a later epoch than the current one are held until it starts.
 //
 // A bad message is counted by reason, logged the first time its reason is seen, dropped, and
 // never touches the replica (legality is checked with the environment's rules before a step).
@@ -28,6 +28,7 @@
 
 #include "dodge/agent/choice_policy.hpp"
 #include "dodge/agent/messages.hpp"
+#include "dodge/agent/replan.hpp"
 #include "dodge/agent/transport.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/policy/environment.hpp"
@@ -43,7 +44,7 @@ std::string_view toString(ProtocolState state);
 enum class Rejection {
   unknown_robot,       // robot_id is not in the mission
   other_mission,       // mission_hash differs from ours
-  other_epoch,         // epoch is not 0 (re-plan epochs come with failure handling)
+  other_epoch,         // an epoch this robot is not in (an older one, or too far ahead)
   cell_out_of_range,   // cell is neither CELL_LAZY nor a cell index of the grid
   illegal_cell,        // not one of the robot's candidates (nor lazy) when its turn came
   duplicate_round,     // the same choice for this round and robot was already taken in
@@ -61,6 +62,9 @@ std::uint64_t replicaDigest(const policy::CoverageEnv& env);
 // The replica every robot of `mission` starts from: its grid, ids and starts, `config` in
 // deployment mode (ends at full coverage). `mission` must outlive it.
 policy::CoverageEnv missionReplica(const config::Mission& mission, policy::EnvConfig config);
+
+// Makes the choice policy of robot `index` of a re-planning epoch's replica.
+using ChooserFactory = std::function<std::unique_ptr<ChoicePolicy>(const policy::CoverageEnv& env, int index)>;
 
 class Protocol {
  public:
@@ -96,14 +100,27 @@ class Protocol {
   };
   // By robot index (mission order).
   const Peer& peer(int index) const { return peers_.at(static_cast<std::size_t>(index)); }
+  // This robot's index in the current epoch's replica (-1 when it does not take part) and in
+  // the mission.
   int myIndex() const { return my_index_; }
+  int myMissionIndex() const { return my_mission_index_; }
   // Ids of the mission's robots not heard yet (while joining: whom the fleet waits for).
   std::vector<int> unheardRobots() const;
 
+  // Starts planning epoch `problem.epoch` (re-planning, replan.hpp); the chooser of this robot
+  // is made with `make_chooser` when it takes part.
+  void startEpoch(EpochProblem problem, const ChooserFactory& make_chooser);
+  std::uint32_t epoch() const { return epoch_; }
+  const EpochProblem& problem() const { return problem_; }
+  // Whether this robot takes part in the current epoch.
+  bool participating() const { return my_index_ >= 0; }
+  // The turns applied in the current epoch: (robot index of the epoch, cell or -1 for lazy).
+  std::vector<std::pair<int, int>> appliedLog() const;
+
   ProtocolState state() const { return state_; }
   int myId() const { return my_id_; }
-  const policy::CoverageEnv& replica() const { return env_; }
-  std::uint64_t digest() const { return replicaDigest(env_); }
+  const policy::CoverageEnv& replica() const { return *env_; }
+  std::uint64_t digest() const { return replicaDigest(*env_); }
   // Choices applied so far (turns of Algorithm 1, lazy ones included).
   int appliedTurns() const { return static_cast<int>(applied_cells_.size()); }
   std::uint64_t rejected(Rejection reason) const { return rejected_[static_cast<std::size_t>(reason)]; }
@@ -116,6 +133,10 @@ class Protocol {
 
  private:
   void publishBeat(std::uint8_t state);
+  void resetEpoch();
+  bool holdForLater(std::uint64_t mission_hash, std::uint32_t epoch) const;
+  static constexpr std::uint32_t kEpochsAhead = 64;
+  static constexpr std::size_t kMaxHeld = 200000;
   // The turn a (round, robot index) pair is: (round - 1) * robots + index.
   long long turnOf(std::uint32_t round, int index) const;
   // Common checks of a choice or digest; returns the robot index or -1 (counted) when dropped.
@@ -132,11 +153,17 @@ class Protocol {
   const config::Mission* mission_;
   std::uint64_t mission_hash_;
   int my_id_;
+  int my_mission_index_ = -1;
   int my_index_ = -1;
   std::uint64_t incarnation_;
+  policy::EnvConfig config_;
   std::unique_ptr<ChoicePolicy> chooser_;
   Transport* transport_;
-  policy::CoverageEnv env_;
+  EpochProblem problem_;
+  std::uint32_t epoch_ = 0;
+  std::unique_ptr<policy::CoverageEnv> env_;
+  std::vector<NodeChoice> future_choices_;
+  std::vector<ReplicaDigest> future_digests_;
   ProtocolState state_ = ProtocolState::joining;
   std::vector<Peer> peers_;                         // by robot index
   std::map<long long, int> pending_choices_;        // turn -> node, not yet applied

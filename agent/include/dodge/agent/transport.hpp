@@ -48,6 +48,12 @@ class Transport {
   // per writer): a reader may skip intermediate values, never the last one.
   virtual void publish(const Progress& message) = 0;
 
+  // Re-planning after a death (replan.hpp; topics rt/dodge/replan_acks and replan_commits,
+  // reliable, transient local, keep all): delivered eventually, to late joiners too, in any
+  // order, maybe more than once.
+  virtual void publish(const ReplanAck& message) = 0;
+  virtual void publish(const ReplanCommit& message) = 0;
+
  protected:
   Transport() = default;
   Transport(const Transport&) = default;

@@ -78,6 +78,12 @@ class CoverageEnv {
   // Throws std::invalid_argument for an action that is not allowed; the state is unchanged then.
   void step(int node);
 
+  // Gives `robot` a cell it would have chosen earlier, outside the turn order: re-planning after
+  // a robot's death rebuilds a replica from the choices kept (agent/replan.hpp). The cell must be
+  // a candidate of the robot (free, not held by it, next to its cells), else
+  // std::invalid_argument and the state is unchanged. Ends a deployment episode at full coverage.
+  void claim(int robot, map::CellId cell);
+
   bool holds(int robot, map::CellId cell) const {
     return member_[static_cast<std::size_t>(robot) * static_cast<std::size_t>(cells()) + static_cast<std::size_t>(cell)] != 0;
   }
@@ -93,6 +99,7 @@ class CoverageEnv {
   plan::Partition partition() const;
 
  private:
+  bool isCandidate(int robot, int node) const;
   void applyCell(int robot, map::CellId cell);
   void advanceTurn();
 

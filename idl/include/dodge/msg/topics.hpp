@@ -24,4 +24,9 @@ inline constexpr TopicSpec kCoverageTopic{"rt/dodge/coverage", "dodge_latest_wri
 // ReplicaDigest: one per robot and round, to detect diverging replicas.
 inline constexpr TopicSpec kDigestsTopic{"rt/dodge/digests", "dodge_log_writer", "dodge_log_reader"};
 
+// ReplanAck and ReplanCommit: the agreement on a re-planning epoch after a death; every robot,
+// late ones included, needs the whole history (a restarted robot learns from it that it is dead).
+inline constexpr TopicSpec kReplanAcksTopic{"rt/dodge/replan_acks", "dodge_log_writer", "dodge_log_reader"};
+inline constexpr TopicSpec kReplanCommitsTopic{"rt/dodge/replan_commits", "dodge_log_writer", "dodge_log_reader"};
+
 }  // namespace dodge::msg

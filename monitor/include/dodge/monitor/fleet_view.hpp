@@ -67,6 +67,20 @@ struct RobotView {
   // The newest progress of an epoch whose plan has not arrived yet: plans and progress travel
   // on different topics, so a progress may overtake its plan. Checked and applied with the plan.
   std::optional<agent::Progress> early;
+  // From re-planning commits (replan.hpp): declared dead by the fleet, when the monitor learned
+  // it, and how long after the robot's last heartbeat here that was (detection latency).
+  bool dead = false;
+  Clock::time_point declared{};
+  double detection_s = 0.0;
+  bool came_back = false;  // heard again after it was declared dead (it takes no cells)
+};
+
+// One re-planning epoch as the monitor saw it.
+struct ReplanView {
+  agent::ReplanCommit commit;
+  Clock::time_point committed{};
+  // From the commit to the last participant's new plan; nullopt until all have come.
+  std::optional<double> replan_s;
 };
 
 class FleetView {
@@ -77,6 +91,8 @@ class FleetView {
   void onHeartbeat(const agent::Heartbeat& message, Clock::time_point now);
   void onPlan(const agent::Plan& message, Clock::time_point now);
   void onProgress(const agent::Progress& message, Clock::time_point now);
+  void onCommit(const agent::ReplanCommit& message, Clock::time_point now);
+  const std::vector<ReplanView>& replans() const { return replans_; }
 
   const config::Mission& mission() const { return *mission_; }
   std::uint64_t missionHash() const { return mission_hash_; }
@@ -128,7 +144,8 @@ class FleetView {
   // Empty when `plan` is a well-formed plan of robot `index`, else what is wrong with it.
   std::string planProblem(const agent::Plan& plan, int index) const;
   std::string progressProblem(const agent::Progress& progress, const RobotView& robot) const;
-  void notePlanChange();
+  void notePlanChange(Clock::time_point now);
+  int indexOfRobot(std::uint32_t id) const;
   // Adds (+1) or removes (-1) route[from .. to) of `robot` in the drive counts.
   void drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta);
   std::size_t miniIndex(agent::MiniCell m) const;
@@ -146,6 +163,7 @@ class FleetView {
   std::optional<Clock::time_point> first_accepted_;
   std::array<std::uint64_t, kMonitorRejectionKinds> rejected_{};
   std::function<void(std::string_view)> log_;
+  std::vector<ReplanView> replans_;
 };
 
 }  // namespace dodge::monitor
