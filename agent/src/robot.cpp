@@ -126,7 +126,7 @@ bool Robot::addDead(const std::vector<int>& indices, Clock::time_point now, cons
     dead_.insert(std::lower_bound(dead_.begin(), dead_.end(), k), k);
     declared_at_[k] = now;
     grew = true;
-    log("robot " + std::to_string(mission_->robots[static_cast<std::size_t>(k)].id) + " is dead (" + why + ")");
+    log("robot " + std::to_string(mission_->robots[static_cast<std::size_t>(k)].id) + " is out of the fleet (" + why + ")");
   }
   return grew;
 }
@@ -337,14 +337,19 @@ void Robot::tick(Clock::time_point now) {
   if (planning_started_ && now >= grace_until_) {
     if (dead_ != acked_dead_ && !acks_.empty()) sendAck(now);  // news that came during a grace period
     const auto silent = std::chrono::milliseconds(mission_->timing.dead_after_ms);
-    std::vector<int> died_silent, died_left;
+    std::vector<int> died_silent, died_left, departed;
     for (int k = 0; k < static_cast<int>(mission_->robots.size()); ++k) {
       if (k == my_index_ || isDead(k)) continue;
       const auto& peer = protocol_.peer(k);
-      if (peer.state == heartbeat_state::kLeaving) died_left.push_back(k);
+      const auto& a = ledger_.assignment(k);
+      const auto& last = last_progress_[static_cast<std::size_t>(k)];
+      const bool route_done = !a.route.empty() && last.first == a.epoch && last.second >= a.route.size();
+      if (peer.state == heartbeat_state::kLeaving) (route_done ? departed : died_left).push_back(k);
       else if (peer.heard && now - peer.last_heard > silent) died_silent.push_back(k);
     }
-    const bool grew = addDead(died_left, now, "left") | addDead(died_silent, now, "silent");
+    // A robot that leaves with its route driven needs no re-plan; it only leaves the fleet.
+    const bool grew = addDead(died_left, now, "left before the end of its route") | addDead(died_silent, now, "silent") |
+                      addDead(departed, now, "left, its route driven");
     if (grew || (dead_ != acked_dead_ && !acks_.empty())) {
       if (replanNeeded() || !acks_.empty()) sendAck(now);
     }

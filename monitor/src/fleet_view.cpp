@@ -156,7 +156,9 @@ void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point n
   } else if (robot.heard && message.sequence_number <= robot.sequence_number) {
     return;  // repeated or overtaken by a newer one
   }
-  if (robot.dead && !robot.came_back && message.state != hs::kLeaving && now > robot.declared) {
+  // Heard after it was declared dead (a stopped process resumed, or a restarted one), even if
+  // only to say that it leaves.
+  if (robot.dead && !robot.came_back && now > robot.declared) {
     robot.came_back = true;
     if (log_) log_("monitor: robot " + std::to_string(robot.id) + " was declared dead and is heard again: it takes no cells");
   }

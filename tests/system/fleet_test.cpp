@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -177,6 +179,128 @@ TEST(Fleet, ARobotWithAnotherMissionIsRefusedAndTheFleetGoesOnWithoutIt) {
   agents.push_back(&fleet.agent(mission, 3));
   expectCompleteMission(fleet, monitor, agents, 4, 45s);
   EXPECT_GT(fleet.report()["rejected"]["other_mission"].get<int>(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drills: robots killed (SIGKILL) or stopped (SIGSTOP) during planning or driving. Each asserts
+// that every free cell ends up covered, that no survivor stalls (each exits 0), and that the
+// monitor saw each death declared within the timeout plus one heartbeat period (plus the
+// scheduling slack of a loaded 2-core machine).
+
+// Waits until `process` has written `text`.
+bool waitForLine(ChildProcess& process, const std::string& text, std::chrono::milliseconds within) {
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (process.output().find(text) != std::string::npos) return true;
+    if (process.poll()) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+dodge::config::Mission drillMission(const std::string& name, dodge::config::ReplanParticipants who, double speed) {
+  dodge::config::Mission m = testMission(name, 20, speed);
+  m.timing.dead_after_ms = 600;
+  m.replan.participants = who;
+  return m;
+}
+
+// Waits until robot `agent` has planned, then until it is about `fraction` along its route.
+testing::AssertionResult waitAlongRoute(ChildProcess& agent, double fraction, double speed) {
+  if (!waitForLine(agent, "route written", 30s)) return testing::AssertionFailure() << "it never planned";
+  const std::string out = agent.output();
+  const auto at = out.find("route of ");
+  const int length = std::stoi(out.substr(at + 9));
+  if (length / speed < 1.5) return testing::AssertionFailure() << "its route of " << length << " mini-cells is too short";
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * fraction * length / speed)));
+  return testing::AssertionSuccess();
+}
+
+struct Drill {
+  Fleet fleet;
+  ChildProcess* monitor = nullptr;
+  std::vector<ChildProcess*> agents;
+  dodge::config::Mission mission;
+  Drill(const std::string& name, dodge::config::ReplanParticipants who, double speed)
+      : mission(drillMission(name, who, speed)) {
+    const std::string file = fleet.write(name, mission);
+    monitor = &fleet.monitor(file, 50);
+    for (std::size_t k = 0; k < mission.robots.size(); ++k) agents.push_back(&fleet.agent(file, mission.robots[k].id));
+  }
+  // The survivors complete; `gone` (by index) were killed or declared dead.
+  void expectSurvived(const std::vector<std::size_t>& gone, int gone_exit) {
+    const auto code = monitor->waitFor(60s);
+    ASSERT_TRUE(code.has_value()) << "the monitor did not end\n" << fleet.logs();
+    EXPECT_EQ(*code, 0) << fleet.logs();
+    for (std::size_t k = 0; k < agents.size(); ++k) {
+      const auto agent_code = agents[k]->waitFor(20s);
+      ASSERT_TRUE(agent_code.has_value()) << "robot index " << k << " did not end\n" << fleet.logs();
+      const bool was_gone = std::find(gone.begin(), gone.end(), k) != gone.end();
+      EXPECT_EQ(*agent_code, was_gone ? gone_exit : 0) << "robot index " << k << "\n" << fleet.logs();
+    }
+    const nlohmann::json report = fleet.report();
+    EXPECT_EQ(report["complete"], true) << report.dump(1);
+    EXPECT_EQ(report["covered_mini_cells"], report["coverable_mini_cells"]);
+    EXPECT_FALSE(report["replans"].empty());
+    const double bound = (mission.timing.dead_after_ms + mission.timing.heartbeat_period_ms) / 1000.0 + 0.25;
+    for (const std::size_t k : gone) {
+      const auto& r = report["robots"][k];
+      EXPECT_EQ(r["dead"], true) << "robot index " << k;
+      EXPECT_LE(r["detection_s"].get<double>(), bound) << "robot index " << k;
+    }
+    for (const auto& replan : report["replans"]) EXPECT_FALSE(replan["replan_s"].is_null()) << replan.dump();
+  }
+};
+
+TEST(Drill, OneOfFourKilledDuringPlanning) {
+  Drill d("yard-4.yaml", dodge::config::ReplanParticipants::all, 400);
+  ASSERT_TRUE(waitForLine(*d.agents[2], "heard: planning", 20s)) << d.fleet.logs();
+  std::this_thread::sleep_for(800ms);  // the yard takes a few seconds to plan
+  ASSERT_EQ(d.agents[2]->output().find("planned in"), std::string::npos) << "planning ended too soon for the drill";
+  d.agents[2]->signal(SIGKILL);
+  d.expectSurvived({2}, 128 + SIGKILL);
+}
+
+TEST(Drill, OneOfEightKilledWhileDrivingNeighboursReplan) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::neighbours, 40);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[3], 0.4, 40)) << d.fleet.logs();
+  d.agents[3]->signal(SIGKILL);
+  d.expectSurvived({3}, 128 + SIGKILL);
+  const nlohmann::json report = d.fleet.report();
+  ASSERT_FALSE(report["replans"].empty());
+  EXPECT_EQ(report["replans"][0]["kind"], "execution");
+  EXPECT_LT(report["replans"][0]["participants"].size(), 7U) << "neighbours only, not every survivor";
+}
+
+TEST(Drill, OneOfEightKilledWhileDrivingAllSurvivorsReplan) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 40);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[2], 0.4, 40)) << d.fleet.logs();
+  d.agents[2]->signal(SIGKILL);
+  d.expectSurvived({2}, 128 + SIGKILL);
+  const nlohmann::json report = d.fleet.report();
+  ASSERT_FALSE(report["replans"].empty());
+  EXPECT_EQ(report["replans"][0]["participants"].size(), 7U);
+}
+
+TEST(Drill, TwoOfEightKilledAtDifferentTimes) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 30);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[1], 0.2, 30)) << d.fleet.logs();
+  d.agents[1]->signal(SIGKILL);
+  ASSERT_TRUE(waitForLine(*d.agents[6], "epoch 1 committed", 15s)) << d.fleet.logs();
+  std::this_thread::sleep_for(900ms);
+  d.agents[6]->signal(SIGKILL);
+  d.expectSurvived({1, 6}, 128 + SIGKILL);
+}
+
+TEST(Drill, AStoppedRobotIsDeclaredDeadAndStopsWhenResumed) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 30);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[4], 0.3, 30)) << d.fleet.logs();
+  d.agents[4]->signal(SIGSTOP);
+  ASSERT_TRUE(waitForLine(*d.agents[0], "epoch 1 committed", 15s)) << d.fleet.logs();
+  std::this_thread::sleep_for(500ms);
+  d.agents[4]->signal(SIGCONT);
+  d.expectSurvived({4}, 4);  // dodge-agent's exit status when the fleet declared it dead
+  EXPECT_EQ(d.fleet.report()["robots"][4]["came_back"], true);
 }
 
 }  // namespace
