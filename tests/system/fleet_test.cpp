@@ -303,4 +303,29 @@ TEST(Drill, AStoppedRobotIsDeclaredDeadAndStopsWhenResumed) {
   EXPECT_EQ(d.fleet.report()["robots"][4]["came_back"], true);
 }
 
+// SIGTERM: the robot announces that it leaves, so the fleet need not wait for the timeout.
+TEST(Drill, ARobotStoppedWithSigtermLeavesAndIsReplannedAtOnce) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::neighbours, 30);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[0], 0.3, 30)) << d.fleet.logs();
+  d.agents[0]->signal(SIGTERM);
+  d.expectSurvived({0}, 128 + SIGTERM);
+  EXPECT_LT(d.fleet.report()["robots"][0]["detection_s"].get<double>(),
+            d.mission.timing.dead_after_ms / 1000.0 / 2) << "declared on its leaving beat, not on the timeout";
+}
+
+// A killed robot restarted with the same id is a new incarnation: the fleet has re-planned
+// without it, so it reads that it is dead, takes no cells and exits 4; the monitor shows it.
+TEST(Drill, AKilledRobotThatIsRestartedTakesNoCells) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 30);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[6], 0.3, 30)) << d.fleet.logs();
+  d.agents[6]->signal(SIGKILL);
+  ASSERT_TRUE(waitForLine(*d.agents[1], "epoch 1 committed", 15s)) << d.fleet.logs();
+  ChildProcess& again = d.fleet.agent(d.fleet.write("again.yaml", d.mission), d.mission.robots[6].id);
+  const auto code = again.waitFor(20s);
+  ASSERT_TRUE(code.has_value()) << again.output();
+  EXPECT_EQ(*code, 4) << again.output();
+  d.expectSurvived({6}, 128 + SIGKILL);
+  EXPECT_EQ(d.fleet.report()["robots"][6]["came_back"], true);
+}
+
 }  // namespace
