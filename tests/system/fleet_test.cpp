@@ -11,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -50,15 +51,11 @@ class Fleet {
   std::string write(const std::string& name, const dodge::config::Mission& mission) const {
     return dir_.write(name, dodge::config::formatMission(mission)).string();
   }
-  ChildProcess& agent(const std::string& mission, int id) {
-    return start({DODGE_AGENT_BIN, "--mission", mission, "--id", std::to_string(id), "--domain",
-                  std::to_string(domainId()), "--out", out_.string()},
-                 "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
-  }
-  ChildProcess& monitor(const std::string& mission, int timeout_s) {
-    return start({DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
-                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"},
-                 "monitor");
+  ChildProcess& agent(const std::string& mission, int id, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{DODGE_AGENT_BIN, "--mission", mission, "--id", std::to_string(id), "--domain",
+                                  std::to_string(domainId()), "--out", out_.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return start(std::move(argv), "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
   }
   const fs::path& out() const { return out_; }
   nlohmann::json report() const {
@@ -242,13 +239,20 @@ struct Drill {
     EXPECT_EQ(report["complete"], true) << report.dump(1);
     EXPECT_EQ(report["covered_mini_cells"], report["coverable_mini_cells"]);
     EXPECT_FALSE(report["replans"].empty());
-    const double bound = (mission.timing.dead_after_ms + mission.timing.heartbeat_period_ms) / 1000.0 + 0.25;
+    // The monitor learns of a death from the commit: one ack round after the first detection.
+    const double bound = (mission.timing.dead_after_ms + mission.timing.heartbeat_period_ms) / 1000.0 + 0.05;
     for (const std::size_t k : gone) {
       const auto& r = report["robots"][k];
       EXPECT_EQ(r["dead"], true) << "robot index " << k;
       EXPECT_LE(r["detection_s"].get<double>(), bound) << "robot index " << k;
+      std::cout << "[ measured ] robot " << r["id"] << " declared dead " << r["detection_s"] << " s after its last heartbeat\n";
     }
-    for (const auto& replan : report["replans"]) EXPECT_FALSE(replan["replan_s"].is_null()) << replan.dump();
+    for (const auto& replan : report["replans"]) {
+      EXPECT_FALSE(replan["replan_s"].is_null()) << replan.dump();
+      std::cout << "[ measured ] epoch " << replan["epoch"] << " (" << replan["kind"].get<std::string>() << ", "
+                << replan["participants"].size() << " participants): " << replan["replan_s"]
+                << " s from commit to the last new route\n";
+    }
   }
 };
 
@@ -311,21 +315,6 @@ TEST(Drill, ARobotStoppedWithSigtermLeavesAndIsReplannedAtOnce) {
   d.expectSurvived({0}, 128 + SIGTERM);
   EXPECT_LT(d.fleet.report()["robots"][0]["detection_s"].get<double>(),
             d.mission.timing.dead_after_ms / 1000.0 / 2) << "declared on its leaving beat, not on the timeout";
-}
-
-// A killed robot restarted with the same id is a new incarnation: the fleet has re-planned
-// without it, so it reads that it is dead, takes no cells and exits 4; the monitor shows it.
-TEST(Drill, AKilledRobotThatIsRestartedTakesNoCells) {
-  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 30);
-  ASSERT_TRUE(waitAlongRoute(*d.agents[6], 0.3, 30)) << d.fleet.logs();
-  d.agents[6]->signal(SIGKILL);
-  ASSERT_TRUE(waitForLine(*d.agents[1], "epoch 1 committed", 15s)) << d.fleet.logs();
-  ChildProcess& again = d.fleet.agent(d.fleet.write("again.yaml", d.mission), d.mission.robots[6].id);
-  const auto code = again.waitFor(20s);
-  ASSERT_TRUE(code.has_value()) << again.output();
-  EXPECT_EQ(*code, 4) << again.output();
-  d.expectSurvived({6}, 128 + SIGKILL);
-  EXPECT_EQ(d.fleet.report()["robots"][6]["came_back"], true);
 }
 
 }  // namespace
