@@ -57,6 +57,11 @@ class Fleet {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return start(std::move(argv), "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
   }
+  ChildProcess& monitor(const std::string& mission, int timeout_s) {
+    return start({DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
+                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"},
+                 "monitor");
+  }
   const fs::path& out() const { return out_; }
   nlohmann::json report() const {
     std::ifstream in(out_ / "report.json");
