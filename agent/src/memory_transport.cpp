@@ -77,6 +77,8 @@ void MemoryBus::kill(int k, double lose_probability) {
   }
 }
 
+void MemoryBus::restart(int k) { dead_.at(static_cast<std::size_t>(k)) = 0; }
+
 void MemoryBus::hold(int k, bool held) { held_.at(static_cast<std::size_t>(k)) = held ? 1 : 0; }
 
 std::size_t MemoryBus::queued() const {

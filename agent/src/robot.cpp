@@ -334,9 +334,7 @@ void Robot::tick(Clock::time_point now) {
   last_tick_ = now;
   protocol_.tick(now);
   stamp(now);
-  if (planning_started_ && now >= grace_until_) {
-    if (dead_ != acked_dead_ && !acks_.empty()) sendAck(now);  // news that came during a grace period
-    const auto silent = std::chrono::milliseconds(mission_->timing.dead_after_ms);
+  if (planning_started_ && now >= grace_until_) {    const auto silent = std::chrono::milliseconds(mission_->timing.dead_after_ms);
     std::vector<int> died_silent, died_left, departed;
     for (int k = 0; k < static_cast<int>(mission_->robots.size()); ++k) {
       if (k == my_index_ || isDead(k)) continue;
@@ -348,11 +346,12 @@ void Robot::tick(Clock::time_point now) {
       else if (peer.heard && now - peer.last_heard > silent) died_silent.push_back(k);
     }
     // A robot that leaves with its route driven needs no re-plan; it only leaves the fleet.
-    const bool grew = addDead(died_left, now, "left before the end of its route") | addDead(died_silent, now, "silent") |
-                      addDead(departed, now, "left, its route driven");
-    if (grew || (dead_ != acked_dead_ && !acks_.empty())) {
-      if (replanNeeded() || !acks_.empty()) sendAck(now);
-    }
+    addDead(died_left, now, "left before the end of its route");
+    addDead(died_silent, now, "silent");
+    addDead(departed, now, "left, its route driven");
+    // Deaths found here or on a heartbeat (a restart) start an ack when cells are at stake or a
+    // peer has started one.
+    if (!told_dead_ && dead_ != acked_dead_ && (replanNeeded() || !acks_.empty())) sendAck(now);
     tryCommit(now);
   }
   if (executor_ && !told_dead_) {

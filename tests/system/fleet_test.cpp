@@ -3,7 +3,9 @@
 // process is a ChildProcess, killed and reaped when the test ends, whatever happened; a failing
 // test prints every process's log.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -31,8 +33,22 @@ using dodge::testing_support::ChildProcess;
 using dodge::testing_support::TempDir;
 using namespace std::chrono_literals;
 
-// One domain per test process (ctest runs each TEST in its own process).
-int domainId() { return 1 + static_cast<int>(getpid() % 99); }
+// One DDS domain per test process (ctest runs each TEST in its own process, several at once):
+// domains 1..99 (dds_smoke_test uses 100..199), each taken by locking a file, so two tests
+// running at the same time never share one. The lock goes with the process, however it ends.
+int domainId() {
+  static const int id = [] {
+    for (int k = 0; k < 99; ++k) {
+      const int d = 1 + static_cast<int>((getpid() + k) % 99);
+      const std::string path = (fs::temp_directory_path() / ("dodge-dds-domain-" + std::to_string(d) + ".lock")).string();
+      const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
+      if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // fd stays open: the lock is held
+      if (fd >= 0) close(fd);
+    }
+    throw std::runtime_error("fleet_test: every DDS domain 1..99 is taken by a running test");
+  }();
+  return id;
+}
 
 // A mission of configs/missions made fast for tests: driving at `speed` mini-cells a second,
 // heartbeats every 50 ms, start-up waiting at most `start_timeout_s`.
@@ -47,6 +63,25 @@ dodge::config::Mission testMission(const std::string& name, int start_timeout_s 
 class Fleet {
  public:
   Fleet() : out_(dir_.path() / "out") {}
+
+  // Kill drills run every process on a copy of configs/dds/loopback.xml without shared memory
+  // (no SHM transport, no data sharing): in Fast DDS 2.9 a process killed while it holds a
+  // shared-memory lock makes its peers abort ("Interprocess mutex timeout ... owner died") or
+  // trip PDP.cpp's liveliness assertion. Robots on separate computers use UDP anyway.
+  void withoutSharedMemory() {
+    std::ifstream in(fs::path(DODGE_CONFIGS_DIR) / "dds" / "loopback.xml");
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::string xml = text.str();
+    const auto list = xml.find("<userTransports>");
+    const std::string use = "<transport_id>dodge_shm</transport_id>";
+    const auto at = xml.find(use, list);
+    if (list != std::string::npos && at != std::string::npos) xml.erase(at, use.size());
+    const std::string qos = "<qos>";
+    const std::string off = "<qos><data_sharing><kind>OFF</kind></data_sharing>";
+    for (auto q = xml.find(qos); q != std::string::npos; q = xml.find(qos, q + off.size())) xml.replace(q, qos.size(), off);
+    env_ = {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dir_.write("loopback-udp.xml", xml).string()};
+  }
 
   std::string write(const std::string& name, const dodge::config::Mission& mission) const {
     return dir_.write(name, dodge::config::formatMission(mission)).string();
@@ -76,12 +111,13 @@ class Fleet {
 
  private:
   ChildProcess& start(std::vector<std::string> argv, const std::string& log_name) {
-    processes_.push_back(std::make_unique<ChildProcess>(std::move(argv), dir_.path() / (log_name + ".log")));
+    processes_.push_back(std::make_unique<ChildProcess>(std::move(argv), dir_.path() / (log_name + ".log"), env_));
     return *processes_.back();
   }
 
   TempDir dir_;
   fs::path out_;
+  std::vector<std::string> env_;
   std::vector<std::unique_ptr<ChildProcess>> processes_;  // killed and reaped when the fleet goes
 };
 
@@ -225,6 +261,7 @@ struct Drill {
   dodge::config::Mission mission;
   Drill(const std::string& name, dodge::config::ReplanParticipants who, double speed)
       : mission(drillMission(name, who, speed)) {
+    fleet.withoutSharedMemory();
     const std::string file = fleet.write(name, mission);
     monitor = &fleet.monitor(file, 50);
     for (std::size_t k = 0; k < mission.robots.size(); ++k) agents.push_back(&fleet.agent(file, mission.robots[k].id));
@@ -295,8 +332,10 @@ TEST(Drill, TwoOfEightKilledAtDifferentTimes) {
   Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 30);
   ASSERT_TRUE(waitAlongRoute(*d.agents[1], 0.2, 30)) << d.fleet.logs();
   d.agents[1]->signal(SIGKILL);
-  ASSERT_TRUE(waitForLine(*d.agents[6], "epoch 1 committed", 15s)) << d.fleet.logs();
-  std::this_thread::sleep_for(900ms);
+  // The second dies while driving its re-planned route (a death during a re-plan's planning is
+  // replan_test's: with the trained policy such a re-plan can take tens of seconds here).
+  ASSERT_TRUE(waitForLine(*d.agents[6], "re-planned epoch 1", 30s)) << d.fleet.logs();
+  std::this_thread::sleep_for(400ms);
   d.agents[6]->signal(SIGKILL);
   d.expectSurvived({1, 6}, 128 + SIGKILL);
 }

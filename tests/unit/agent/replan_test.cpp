@@ -193,6 +193,56 @@ TEST(Replan, AStoppedRobotDeclaredDeadStopsWhenItComesBack) {
   EXPECT_TRUE(sim.uncovered().empty()) << cellList(sim.uncovered());
 }
 
+// A process killed and started again at once (before its silence is noticed) is a new
+// incarnation: the others declare it dead on its first heartbeat and re-plan without it; it
+// reads its death in their messages and takes no cells.
+TEST(Replan, ARestartedRobotIsDeclaredDeadAndTakesNoCells) {
+  Sim sim(11, 4, false, {});
+  std::unique_ptr<Robot> again;
+  std::unique_ptr<Recording> again_out;
+  bool restarted = false;
+  while (sim.now < Clock::time_point{} + 60s) {
+    sim.now += kStep;
+    if (!restarted && sim.now >= Clock::time_point{} + 800ms) {
+      restarted = true;
+      sim.bus.kill(2, 0.0);
+      sim.bus.restart(2);
+      again_out = std::make_unique<Recording>(sim.bus.endpoint(2));
+      again = std::make_unique<Robot>(sim.mission, sim.hash, sim.mission.robots[2].id, 999,
+                                      std::make_unique<FirstCandidateChooser>(), *again_out);
+      sim.bus.attach(2, *again);
+      if (std::getenv("DODGE_REPLAN_LOG") != nullptr) {
+        again->setLogSink([&sim](std::string_view line) {
+          std::printf("%8.3f (again) %.*s\n", std::chrono::duration<double>(sim.now.time_since_epoch()).count(),
+                      static_cast<int>(line.size()), line.data());
+        });
+      }
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (k == 2 && again) {
+        again->tick(sim.now);
+      } else {
+        sim.fleet[k]->tick(sim.now);
+      }
+    }
+    sim.bus.deliverAll(sim.now);
+    bool done = again && again->phase() == RobotPhase::dead;
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (k != 2) done = done && sim.fleet[k]->phase() == RobotPhase::finished && sim.fleet[k]->fleetSettled(sim.now);
+    }
+    if (done) break;
+  }
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->phase(), RobotPhase::dead);
+  EXPECT_TRUE(again_out->driven.empty()) << "the restarted robot drove";
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (k == 2) continue;
+    EXPECT_EQ(sim.fleet[k]->phase(), RobotPhase::finished) << "robot index " << k;
+    EXPECT_EQ(sim.fleet[k]->deadRobots(), std::vector<int>{2});
+  }
+  EXPECT_TRUE(sim.uncovered().empty()) << cellList(sim.uncovered());
+}
+
 // Many seeds: 3 to 6 robots, one or two deaths (killed, or stopped longer than the timeout) at
 // random times, lossy heartbeats, delays, duplicates, reordering.
 TEST(Replan, RandomDeathsOverManySeedsLoseNoCellAndStallNobody) {

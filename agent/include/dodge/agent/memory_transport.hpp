@@ -53,6 +53,9 @@ class MemoryBus {
   // still queued for another endpoint is lost with `lose_probability` (a reliable writer that
   // dies takes unacknowledged samples with it).
   void kill(int k, double lose_probability);
+  // Endpoint k's process starts again (after kill): it sends and receives again, and whoever
+  // is attached to it now gets what comes next (nothing of the past: no history is replayed).
+  void restart(int k);
   // Endpoint k stops taking deliveries (a stopped process) and gets what waited when resumed.
   void hold(int k, bool held);
 
