@@ -1,0 +1,90 @@
+// The daemons' command lines: what a user types wrong is named, and nothing starts.
+#include "dodge/agent/daemon.hpp"
+#include "dodge/agent/dds_node.hpp"
+
+#include <gtest/gtest.h>
+
+
+#include "dodge/core/error.hpp"
+#include "dodge/monitor/monitor_app.hpp"
+
+namespace dodge::agent {
+namespace {
+
+std::string usageError(const std::vector<std::string>& args) {
+  try {
+    parseAgentArgs(args);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(AgentArgs, ParsesEveryOption) {
+  const auto o = parseAgentArgs({"--mission", "m.yaml", "--id", "3", "--domain", "42", "--out", "o", "--dds-profile", "p.xml"});
+  ASSERT_TRUE(o.has_value());
+  EXPECT_EQ(o->mission, "m.yaml");
+  EXPECT_EQ(o->id, 3);
+  EXPECT_EQ(o->domain, 42);
+  EXPECT_EQ(o->out_dir, "o");
+  EXPECT_EQ(o->dds_profile, std::filesystem::path("p.xml"));
+  EXPECT_FALSE(parseAgentArgs({"--help"}).has_value());
+}
+
+TEST(AgentArgs, MistakesAreNamed) {
+  EXPECT_EQ(usageError({"--id", "1"}), "dodge-agent: --mission: expected a mission file, found nothing\nhint: dodge-agent --help");
+  EXPECT_EQ(usageError({"--mission", "m.yaml"}), "dodge-agent: --id: expected this robot's id, found nothing");
+  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "20"}), "dodge-agent: --id: expected an integer in [0, 19], found '20'");
+  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--domain", "233"}),
+            "dodge-agent: --domain: expected an integer in [0, 232], found '233'");
+  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--speed", "3"}),
+            "dodge-agent: unknown option '--speed'\nhint: dodge-agent --help lists the options");
+}
+
+TEST(MonitorArgs, ParsesAndNamesMistakes) {
+  const auto o = monitor::parseMonitorArgs({"--mission", "m.yaml", "--timeout", "30", "--view", "plain"});
+  ASSERT_TRUE(o.has_value());
+  EXPECT_EQ(o->timeout_s, 30);
+  EXPECT_EQ(o->view, monitor::ViewMode::plain);
+  try {
+    monitor::parseMonitorArgs({"--mission", "m.yaml", "--view", "fancy"});
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "dodge-monitor: --view: expected tty, plain, none or auto, found 'fancy'");
+  }
+}
+
+// Without a profile chosen by the user, the default must exist: a missing one is named.
+TEST(DdsProfile, AMissingDefaultProfileIsNamed) {
+  unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  try {
+    selectDdsProfile(std::nullopt, "/nonexistent/loopback.xml");
+    FAIL() << "no error";
+  } catch (const DdsError& e) {
+    EXPECT_STREQ(e.what(),
+                 "the default profile: expected a Fast DDS XML profile file, found no file at /nonexistent/loopback.xml");
+  }
+  const auto choice = selectDdsProfile(std::nullopt, std::filesystem::path(DODGE_CONFIGS_DIR) / "dds" / "loopback.xml");
+  EXPECT_FALSE(choice.chosen_by_user);
+  EXPECT_EQ(std::string(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE")), choice.file.string());
+}
+
+// A profile nobody chose that is not loopback-only is refused before any participant exists, so
+// a wrong default never sends discovery multicast out of the machine. (lan.xml is such a
+// profile; it is only parsed here.)
+TEST(DdsProfile, ADefaultThatIsNotLoopbackOnlyIsRefused) {
+  const auto lan = std::filesystem::path(DODGE_CONFIGS_DIR) / "dds" / "lan.xml";
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", lan.c_str(), 1);
+  try {
+    DdsNode node(7, "daemon_test", DdsRole::robot, DdsProfileChoice{lan, false});
+    FAIL() << "a participant was created";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a loopback-only participant profile (is_default_profile), found builtin "
+                                         "transports"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dodge::agent
