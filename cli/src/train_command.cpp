@@ -35,6 +35,9 @@ constexpr const char* kTrainHelp =
     "  --min-robots N        first curriculum stage (default 3)\n"
     "  --max-robots N        last curriculum stage (default 8)\n"
     "  --no-curriculum       always --max-robots robots\n"
+    "  --mix-sizes           each batch draws its team size from --min-robots to the current\n"
+    "                        stage (a baseline per size), so larger teams do not unlearn\n"
+    "                        smaller ones; may be switched on when resuming\n"
     "  --map-sizes A,B       square training map sizes in cells (default 9,10)\n"
     "  --no-apf              ablation: no artificial potential field feature\n"
     "  --no-hg               ablation: no heuristic guidance\n"
@@ -73,7 +76,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export"},
-                  {"--help", "--no-curriculum", "--no-apf", "--no-hg"});
+                  {"--help", "--no-curriculum", "--mix-sizes", "--no-apf", "--no-hg"});
   if (args.has("--help")) {
     out << kTrainHelp;
     return 0;
@@ -92,6 +95,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.max_robots = static_cast<int>(args.integer("--max-robots", 1, 20, o.max_robots));
   o.stage_episodes = args.integer("--stage-episodes", 0, 1LL << 40, o.stage_episodes);
   o.curriculum = !args.has("--no-curriculum");
+  o.mix_sizes = args.has("--mix-sizes");
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");

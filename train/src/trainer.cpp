@@ -69,8 +69,9 @@ struct Trainer::State {
   long long adam_step = 0;
   int robots = 3;
   long long stage_start = 0;  // episode at which the current curriculum stage began
-  double baseline = 0;
-  bool baseline_valid = false;
+  // The EMA baseline b of eq. (13), one per team size (index: robots).
+  std::vector<double> baselines;
+  std::vector<std::uint8_t> baseline_valid;
   double elapsed_before = 0;  // seconds of earlier sessions
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
@@ -92,8 +93,13 @@ void Trainer::State::saveCheckpoint() const {
               {"threads", threads},       {"batch", options.batch},
               {"update", update},         {"episodes", episodes},
               {"adam_step", adam_step},   {"robots", robots},
-              {"baseline_bits", bits(baseline)}, {"baseline_valid", baseline_valid ? 1 : 0},
+              {"baseline_bits", bits(baselines[static_cast<std::size_t>(robots)])},
+              {"baseline_valid", baseline_valid[static_cast<std::size_t>(robots)]},
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start}};
+  for (std::size_t m = 1; m < baselines.size(); ++m) {
+    if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
+    f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);
+  }
   f.tensors = policy::paramsToTensors(params, "p.");
   for (auto& t : policy::paramsToTensors(adam_m, "m.")) f.tensors.push_back(std::move(t));
   for (auto& t : policy::paramsToTensors(adam_v, "v.")) f.tensors.push_back(std::move(t));
@@ -127,8 +133,15 @@ void Trainer::State::loadCheckpoint() {
   adam_step = get("adam_step");
   robots = static_cast<int>(get("robots"));
   stage_start = get("stage_start");
-  baseline = fromBits(get("baseline_bits"));
-  baseline_valid = get("baseline_valid") != 0;
+  baselines[static_cast<std::size_t>(robots)] = fromBits(get("baseline_bits"));
+  baseline_valid[static_cast<std::size_t>(robots)] = get("baseline_valid") != 0 ? 1 : 0;
+  // Other sizes' baselines (mixed team sizes); a checkpoint without them has the stage's only.
+  for (std::size_t m = 1; m < baselines.size(); ++m) {
+    const auto it = f.fields.find("baseline_bits_" + std::to_string(m));
+    if (it == f.fields.end() || static_cast<int>(m) == robots) continue;
+    baselines[m] = fromBits(it->second);
+    baseline_valid[m] = 1;
+  }
   elapsed_before = fromBits(get("elapsed_bits"));
 }
 
@@ -145,6 +158,8 @@ Trainer::Trainer(TrainOptions options) : state_(std::make_unique<State>()) {
   s.threads = o.threads > 0 ? o.threads : std::max(1U, std::thread::hardware_concurrency());
   s.threads = std::min(s.threads, o.batch);
   s.robots = o.curriculum ? o.min_robots : o.max_robots;
+  s.baselines.assign(static_cast<std::size_t>(o.policy.max_robots) + 1, 0.0);
+  s.baseline_valid.assign(static_cast<std::size_t>(o.policy.max_robots) + 1, 0);
   Rng init(o.seed);
   s.params.initialize(o.policy, init);
   s.adam_m.resize(o.policy);
@@ -169,10 +184,16 @@ BatchStats Trainer::step() {
   const TrainOptions& o = s.options;
   const auto t0 = std::chrono::steady_clock::now();
   const int batch = o.batch;
-  const int robots = s.robots;
-  // A batch right after a baseline reset only measures the baseline (eq. 13 needs b).
-  const bool learn = s.baseline_valid;
-  const double baseline = s.baseline;
+  int robots = s.robots;
+  if (o.mix_sizes && s.robots > o.min_robots) {
+    // Drawn from the run seed and the update number: the same run on any thread count.
+    Rng pick(o.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(s.update + 1)));
+    robots = o.min_robots + static_cast<int>(pick.below(static_cast<std::uint64_t>(s.robots - o.min_robots + 1)));
+  }
+  const auto team = static_cast<std::size_t>(robots);
+  // A batch of a size without a baseline yet only measures it (eq. 13 needs b).
+  const bool learn = s.baseline_valid[team] != 0;
+  const double baseline = s.baselines[team];
   std::vector<EpisodeResult> results(static_cast<std::size_t>(batch));
   const long long first = s.episodes;
 
@@ -266,23 +287,24 @@ BatchStats Trainer::step() {
         p[t][i] -= static_cast<float>(lr_t * mm[t][i] / (std::sqrt(static_cast<double>(vv[t][i])) + 1e-8));
       }
     }
-    s.baseline = o.beta * s.baseline + (1 - o.beta) * st.mean_reward;
+    s.baselines[team] = o.beta * s.baselines[team] + (1 - o.beta) * st.mean_reward;
   } else {
-    s.baseline = st.mean_reward;
-    s.baseline_valid = true;
+    s.baselines[team] = st.mean_reward;
+    s.baseline_valid[team] = 1;
   }
   s.episodes += batch;
   ++s.update;
   st.update = s.update;
   st.episodes = s.episodes;
   st.robots = robots;
-  st.baseline = s.baseline;
-  const bool passed = learn && s.baseline >= -o.advance_threshold * coverable;
+  st.baseline = s.baselines[team];
+  // Only the stage's own size judges whether the team has passed the stage.
+  const bool passed = learn && robots == s.robots && s.baselines[team] >= -o.advance_threshold * coverable;
   const bool stage_over = o.stage_episodes > 0 && s.episodes - s.stage_start >= o.stage_episodes;
   if (o.curriculum && s.robots < o.max_robots && (passed || stage_over)) {
     ++s.robots;
     s.stage_start = s.episodes;
-    s.baseline_valid = false;
+    s.baseline_valid[static_cast<std::size_t>(s.robots)] = 0;
   }
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.episodes_per_second = dt > 0 ? batch / dt : 0.0;

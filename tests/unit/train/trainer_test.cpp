@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
+#include <vector>
 
 #include "dodge/core/error.hpp"
 #include "dodge/policy/policy_file.hpp"
@@ -69,6 +71,35 @@ TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
   EXPECT_TRUE(pa.params.dec_v.isApprox(pb.params.dec_v, 0.0F));
   EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.svg"));
+}
+
+// Mixed team sizes: batches draw sizes from the first stage up to the current one, the same on
+// any thread count, and only the stage's own size can end the stage by its baseline.
+TEST(Trainer, MixedSizesDrawEveryTeamSizeUpToTheStage) {
+  TempDir a;
+  TempDir b;
+  std::vector<int> seen[2];
+  for (int run = 0; run < 2; ++run) {
+    TrainOptions o = smallRun(run == 0 ? a.path() : b.path());
+    o.curriculum = true;
+    o.mix_sizes = true;
+    o.min_robots = 1;
+    o.max_robots = 3;
+    o.threads = run == 0 ? 1 : 2;
+    o.stage_episodes = 16 * 4;
+    o.advance_threshold = 0.0;  // stages end by the episode cap only
+    Trainer t(o);
+    for (int u = 0; u < 24; ++u) {
+      const int stage = t.robots();
+      const BatchStats st = t.step();
+      EXPECT_GE(st.robots, 1);
+      EXPECT_LE(st.robots, stage);
+      seen[run].push_back(st.robots);
+    }
+    EXPECT_EQ(t.robots(), 3);
+  }
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_EQ(std::set<int>(seen[0].begin(), seen[0].end()), (std::set<int>{1, 2, 3}));
 }
 
 TEST(Trainer, RefusesToResumeWithOtherOptions) {

@@ -40,6 +40,10 @@ struct TrainOptions {
   // The paper gives no threshold; so that a threshold set too high cannot stall the run, a stage
   // also ends after this many episodes (0: never).
   long long stage_episodes = 20000;
+  // Each batch draws its team size uniformly from min_robots up to the current stage (one EMA
+  // baseline per size), so that training larger teams does not unlearn smaller ones. Off: every
+  // batch has the stage's size (the paper's curriculum). May be switched on when resuming.
+  bool mix_sizes = false;
   std::vector<int> map_sizes{9, 10};  // square maps, one drawn per episode
   long long episodes = 100000;        // stop after this many in total (resumed runs included)
   double max_seconds = 0;             // stop after this long in this process, 0 for no limit
