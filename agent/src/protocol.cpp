@@ -58,15 +58,8 @@ policy::CoverageEnv missionReplica(const config::Mission& mission, policy::EnvCo
 
 namespace {
 
-int indexOf(const config::Mission& mission, int id) {
-  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
-    if (mission.robots[k].id == id) return static_cast<int>(k);
-  }
-  return -1;
-}
-
 const config::Mission& checkedMission(const config::Mission& mission, int my_id) {
-  if (indexOf(mission, my_id) < 0) {
+  if (config::robotIndex(mission, my_id) < 0) {
     throw InputError(mission.source + ": robots: no robot with id " + std::to_string(my_id) +
                      "\nhint: --id must be one of the mission's robot ids");
   }
@@ -80,7 +73,7 @@ Protocol::Protocol(const config::Mission& mission, std::uint64_t mission_hash, i
     : mission_(&checkedMission(mission, my_id)),
       mission_hash_(mission_hash),
       my_id_(my_id),
-      my_mission_index_(indexOf(mission, my_id)),
+      my_mission_index_(config::robotIndex(mission, my_id)),
       incarnation_(incarnation),
       config_(chooser->envConfig()),
       chooser_(std::move(chooser)),
@@ -179,7 +172,7 @@ int Protocol::admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32
                                          std::to_string(mission_hash_));
     return -1;
   }
-  if (indexOf(*mission_, static_cast<int>(robot_id)) < 0) {
+  if (config::robotIndex(*mission_, robot_id) < 0) {
     reject(Rejection::unknown_robot, from() + ": not a robot of " + mission_->source);
     return -1;
   }
@@ -210,7 +203,7 @@ void Protocol::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
                                          ", expected " + std::to_string(mission_hash_) + "; not joining it");
     return;
   }
-  const int index = indexOf(*mission_, static_cast<int>(message.robot_id));
+  const int index = config::robotIndex(*mission_, message.robot_id);
   if (index < 0) {
     reject(Rejection::unknown_robot, from() + ": not a robot of " + mission_->source);
     return;

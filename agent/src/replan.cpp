@@ -9,11 +9,11 @@ namespace dodge::agent {
 
 namespace {
 
+// A commit names only robots of the mission (checked on receipt); anything else is a bug.
 int missionIndex(const config::Mission& mission, std::uint32_t id) {
-  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
-    if (static_cast<std::uint32_t>(mission.robots[k].id) == id) return static_cast<int>(k);
-  }
-  throw std::invalid_argument("replan: robot " + std::to_string(id) + " is not in the mission");
+  const int k = config::robotIndex(mission, id);
+  if (k < 0) throw std::invalid_argument("replan: robot " + std::to_string(id) + " is not in the mission");
+  return k;
 }
 
 constexpr int kDirs[4][2] = {{-1, 0}, {0, 1}, {1, 0}, {0, -1}};

@@ -21,13 +21,6 @@ std::string_view toString(RobotPhase phase) {
 
 namespace {
 
-int missionIndexOf(const config::Mission& mission, std::uint32_t id) {
-  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
-    if (static_cast<std::uint32_t>(mission.robots[k].id) == id) return static_cast<int>(k);
-  }
-  return -1;
-}
-
 std::string idList(const std::vector<std::uint32_t>& ids) {
   std::string s = "{";
   for (std::size_t k = 0; k < ids.size(); ++k) s += (k ? ", " : "") + std::to_string(ids[k]);
@@ -49,7 +42,7 @@ Robot::Robot(const config::Mission& mission, std::uint64_t mission_hash, int my_
     : mission_(&mission),
       mission_hash_(mission_hash),
       my_id_(my_id),
-      my_index_(missionIndexOf(mission, static_cast<std::uint32_t>(my_id))),
+      my_index_(config::robotIndex(mission, static_cast<std::uint32_t>(my_id))),
       transport_(&transport),
       protocol_(mission, mission_hash, my_id, incarnation, std::move(chooser), transport),
       make_chooser_(make_chooser ? std::move(make_chooser)
@@ -85,7 +78,7 @@ void Robot::receive(const Message& message, Clock::time_point now) {
 }
 
 void Robot::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
-  const int k = missionIndexOf(*mission_, message.robot_id);
+  const int k = config::robotIndex(*mission_, message.robot_id);
   if (k >= 0 && isDead(k)) return;  // dead stays dead
   // A restarted process (another incarnation) after planning began has lost its state.
   if (k >= 0 && k != my_index_ && planning_started_ && message.mission_hash == mission_hash_ &&
@@ -97,7 +90,7 @@ void Robot::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
 }
 
 void Robot::onProgress(const Progress& message) {
-  const int k = missionIndexOf(*mission_, message.robot_id);
+  const int k = config::robotIndex(*mission_, message.robot_id);
   if (k < 0 || message.mission_hash != mission_hash_) return;
   auto& last = last_progress_[static_cast<std::size_t>(k)];
   if (message.epoch > last.first || (message.epoch == last.first && message.mini_cells_covered > last.second)) {
@@ -163,11 +156,11 @@ void Robot::sendAck(Clock::time_point now) {
 }
 
 void Robot::onAck(const ReplanAck& message, Clock::time_point now) {
-  const int k = missionIndexOf(*mission_, message.robot_id);
+  const int k = config::robotIndex(*mission_, message.robot_id);
   if (message.mission_hash != mission_hash_ || k < 0 || k == my_index_ || isDead(k)) return;
   if (message.epoch != committed_epoch_ + 1) return;  // an older epoch's, or one past a commit not yet here
   std::vector<int> dead;
-  for (const auto id : message.dead_ids) dead.push_back(missionIndexOf(*mission_, id));
+  for (const auto id : message.dead_ids) dead.push_back(config::robotIndex(*mission_, id));
   addDead(dead, now, "in a peer's dead set");
   if (told_dead_) return;
   const auto it = acks_.find(message.robot_id);
@@ -225,7 +218,7 @@ void Robot::tryCommit(Clock::time_point now) {
     for (const ReplanAck* a : alive_acks) keep = std::min(keep, a->applied_turns);
     commit.keep_turns = keep;
     for (const int id : protocol_.problem().ids) {
-      const int k = missionIndexOf(*mission_, static_cast<std::uint32_t>(id));
+      const int k = config::robotIndex(*mission_, static_cast<std::uint32_t>(id));
       if (!isDead(k)) commit.participant_ids.push_back(static_cast<std::uint32_t>(id));
     }
   }
@@ -240,12 +233,12 @@ void Robot::tryCommit(Clock::time_point now) {
 }
 
 void Robot::onCommit(const ReplanCommit& commit, Clock::time_point now) {
-  if (commit.mission_hash != mission_hash_ || missionIndexOf(*mission_, commit.coordinator_id) < 0) return;
+  if (commit.mission_hash != mission_hash_ || config::robotIndex(*mission_, commit.coordinator_id) < 0) return;
   for (const auto id : commit.dead_ids) {
-    if (missionIndexOf(*mission_, id) < 0) return;
+    if (config::robotIndex(*mission_, id) < 0) return;
   }
   for (const auto id : commit.participant_ids) {
-    if (missionIndexOf(*mission_, id) < 0) return;
+    if (config::robotIndex(*mission_, id) < 0) return;
   }
   if (commit.execution ? commit.cuts.size() != commit.participant_ids.size()
                        : !commit.cuts.empty()) return;
@@ -287,7 +280,7 @@ void Robot::onCommit(const ReplanCommit& commit, Clock::time_point now) {
 
 void Robot::applyCommit(const ReplanCommit& commit, Clock::time_point now) {
   std::vector<int> dead;
-  for (const auto id : commit.dead_ids) dead.push_back(missionIndexOf(*mission_, id));
+  for (const auto id : commit.dead_ids) dead.push_back(config::robotIndex(*mission_, id));
   addDead(dead, now, "in the fleet's commit");
   if (told_dead_) return;
   if (commit.execution && !recorded_any_) {

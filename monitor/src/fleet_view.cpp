@@ -42,13 +42,6 @@ std::string_view stateName(std::uint8_t state) {
 
 namespace {
 
-int indexOf(const config::Mission& mission, std::uint32_t id) {
-  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
-    if (static_cast<std::uint32_t>(mission.robots[k].id) == id) return static_cast<int>(k);
-  }
-  return -1;
-}
-
 std::string str(agent::MiniCell m) { return "(" + std::to_string(m.row) + ", " + std::to_string(m.col) + ")"; }
 
 map::CellId cellOf(const map::CellGrid& grid, agent::MiniCell m) { return grid.id(map::Cell{m.row / 2, m.col / 2}); }
@@ -134,7 +127,7 @@ int FleetView::admit(std::uint64_t mission_hash, std::uint32_t robot_id, const c
                                                 std::to_string(mission_hash_));
     return -1;
   }
-  const int index = indexOf(*mission_, robot_id);
+  const int index = config::robotIndex(*mission_, robot_id);
   if (index < 0) reject(MonitorRejection::unknown_robot, from() + ": not a robot of " + mission_->source);
   return index;
 }
@@ -307,7 +300,7 @@ void FleetView::notePlanChange(Clock::time_point now) {
     if (replan.replan_s) continue;
     bool all = true;
     for (const auto id : replan.commit.participant_ids) {
-      const int k = indexOfRobot(id);
+      const int k = config::robotIndex(*mission_, id);
       const RobotView& r = robots_[static_cast<std::size_t>(k)];
       all = all && (r.dead || (r.has_plan && r.plan.epoch >= replan.commit.epoch));
     }
@@ -355,7 +348,7 @@ void FleetView::onCommit(const agent::ReplanCommit& message, Clock::time_point n
   }
   std::vector<int> dead;
   for (const auto id : message.dead_ids) {
-    const int k = indexOfRobot(id);
+    const int k = config::robotIndex(*mission_, id);
     if (k < 0) {
       reject(MonitorRejection::unknown_robot, "replan commit epoch " + std::to_string(message.epoch) + ": dead robot " +
                                                   std::to_string(id) + " is not in the mission");
@@ -379,12 +372,6 @@ void FleetView::onCommit(const agent::ReplanCommit& message, Clock::time_point n
   accepted(now);
 }
 
-int FleetView::indexOfRobot(std::uint32_t id) const {
-  for (std::size_t k = 0; k < robots_.size(); ++k) {
-    if (static_cast<std::uint32_t>(robots_[k].id) == id) return static_cast<int>(k);
-  }
-  return -1;
-}
 
 agent::CoverageState FleetView::coverageState(Clock::time_point now) const {
   agent::CoverageState s;

@@ -5,6 +5,7 @@ set(dodge_loopback_profile ${PROJECT_SOURCE_DIR}/configs/dds/loopback.xml)
 
 add_executable(dds_smoke_test dds_smoke_test.cpp)
 target_link_libraries(dds_smoke_test PRIVATE dodge::msgs GTest::gtest GTest::gtest_main)
+target_include_directories(dds_smoke_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(dds_smoke_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
   DODGE_DDS_LOOPBACK_PROFILE="${dodge_loopback_profile}")

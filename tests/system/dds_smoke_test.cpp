@@ -30,6 +30,8 @@
 #include <thread>
 #include <vector>
 
+#include "dds_domain.hpp"
+
 #include <dodge/msg/dodgePubSubTypes.h>
 #include <dodge/msg/topics.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -67,9 +69,9 @@ using RetCode = eprosima::fastrtps::types::ReturnCode_t;
 constexpr std::chrono::seconds kWait{5};
 constexpr const char* kProfileEnv = "FASTRTPS_DEFAULT_PROFILES_FILE";
 
-// One domain per test process: ctest runs each TEST in its own process, maybe in parallel.
+// Domains 100..199 (fleet_test takes 1..99).
 int domainId() {
-  static const int id = 100 + static_cast<int>(getpid() % 100);
+  static const int id = dodge::testing_support::lockDdsDomain(100, 100);
   return id;
 }
 

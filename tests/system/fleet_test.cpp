@@ -3,9 +3,7 @@
 // process is a ChildProcess, killed and reaped when the test ends, whatever happened; a failing
 // test prints every process's log.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "dds_domain.hpp"
 #include "dodge/config/mission.hpp"
 #include "temp_dir.hpp"
 
@@ -33,20 +32,9 @@ using dodge::testing_support::ChildProcess;
 using dodge::testing_support::TempDir;
 using namespace std::chrono_literals;
 
-// One DDS domain per test process (ctest runs each TEST in its own process, several at once):
-// domains 1..99 (dds_smoke_test uses 100..199), each taken by locking a file, so two tests
-// running at the same time never share one. The lock goes with the process, however it ends.
+// Domains 1..99 for fleets (dds_smoke_test takes 100..199).
 int domainId() {
-  static const int id = [] {
-    for (int k = 0; k < 99; ++k) {
-      const int d = 1 + static_cast<int>((getpid() + k) % 99);
-      const std::string path = (fs::temp_directory_path() / ("dodge-dds-domain-" + std::to_string(d) + ".lock")).string();
-      const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
-      if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // fd stays open: the lock is held
-      if (fd >= 0) close(fd);
-    }
-    throw std::runtime_error("fleet_test: every DDS domain 1..99 is taken by a running test");
-  }();
+  static const int id = dodge::testing_support::lockDdsDomain(1, 99);
   return id;
 }
 

@@ -479,6 +479,13 @@ std::string formatMission(const Mission& mission) {
   return out.str();
 }
 
+int robotIndex(const Mission& mission, std::int64_t id) {
+  for (std::size_t k = 0; k < mission.robots.size(); ++k) {
+    if (mission.robots[k].id == id) return static_cast<int>(k);
+  }
+  return -1;
+}
+
 const map::RobotStart* findRobot(const Mission& mission, int id) {
   const auto it =
       std::find_if(mission.robots.begin(), mission.robots.end(), [id](const map::RobotStart& r) { return r.id == id; });

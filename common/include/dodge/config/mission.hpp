@@ -111,6 +111,10 @@ std::uint64_t missionHash(const Mission& mission);
 // missionHash (tests and tools write missions with it; `dodge mission` prints one).
 std::string formatMission(const Mission& mission);
 
+// The index in mission.robots of the robot with `id`, or -1 when the mission has none (ids come
+// signed from files and unsigned from the wire; both fit).
+int robotIndex(const Mission& mission, std::int64_t id);
+
 // The robot with `id`, or nullptr when the mission has none.
 const map::RobotStart* findRobot(const Mission& mission, int id);
 

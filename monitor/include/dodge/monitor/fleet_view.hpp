@@ -145,7 +145,6 @@ class FleetView {
   std::string planProblem(const agent::Plan& plan, int index) const;
   std::string progressProblem(const agent::Progress& progress, const RobotView& robot) const;
   void notePlanChange(Clock::time_point now);
-  int indexOfRobot(std::uint32_t id) const;
   // Adds (+1) or removes (-1) route[from .. to) of `robot` in the drive counts.
   void drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta);
   std::size_t miniIndex(agent::MiniCell m) const;
