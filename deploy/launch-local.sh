@@ -54,13 +54,13 @@ if [[ "$count" -ne "$robots" ]]; then
 fi
 
 pids=()
-# Fast DDS's shared-memory files (/dev/shm/fastrtps_*, sem.fastrtps_*) stay behind when a
+# Fast DDS's shared-memory files (/dev/shm/fastrtps_*, fast_datasharing_*, sem.fastrtps_*) stay behind when a
 # participant is killed; remove those that no running process has mapped or open.
 clean_shm() {
   local in_use f
   in_use="$( { cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' || true
                find /proc/[0-9]*/fd -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null || true; } | sort -u)"
-  for f in /dev/shm/fastrtps_* /dev/shm/sem.fastrtps_*; do
+  for f in /dev/shm/fast* /dev/shm/sem.fast*; do
     [[ -e "$f" ]] || continue
     grep -qxF "$f" <<<"$in_use" || rm -f "$f"
   done

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -51,6 +52,25 @@ dodge::config::Mission testMission(const std::string& name, int start_timeout_s 
 class Fleet {
  public:
   Fleet() : out_(dir_.path() / "out") {}
+  // Reaps every process (killing those still running), then removes the shared-memory port files
+  // of this test's domain (fastrtps_port<N>, its _el lock and sem.*_mutex, N in the domain's
+  // port range 7400 + 250 * domain ..+249) that a killed process leaves behind. The domain is
+  // this process's alone (dds_domain.hpp) and its participants are all gone now.
+  ~Fleet() {
+    processes_.clear();
+    const int first = 7400 + 250 * domainId();
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator("/dev/shm", ec)) {
+      const std::string name = entry.path().filename().string();
+      for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+        if (!name.starts_with(prefix)) continue;
+        const int port = std::atoi(name.c_str() + prefix.size());
+        if (port >= first && port < first + 250) fs::remove(entry.path(), ec);
+      }
+    }
+  }
+  Fleet(const Fleet&) = delete;
+  Fleet& operator=(const Fleet&) = delete;
 
   // Kill drills run every process on a copy of configs/dds/loopback.xml without shared memory
   // (no SHM transport, no data sharing): in Fast DDS 2.9 a process killed while it holds a
