@@ -21,6 +21,8 @@ add_library(dodge_common
   src/plan/metrics.cpp
   src/plan/voronoi_planner.cpp
   src/plan/darp_planner.cpp
+  src/plan/mfc_planner.cpp
+  src/plan/awstc_planner.cpp
   src/plan/dodge_planner.cpp
   src/io/plan_json.cpp
   src/io/plan_svg.cpp

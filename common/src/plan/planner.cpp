@@ -4,8 +4,10 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/cell_graph.hpp"
+#include "dodge/plan/awstc_planner.hpp"
 #include "dodge/plan/darp_planner.hpp"
 #include "dodge/plan/dodge_planner.hpp"
+#include "dodge/plan/mfc_planner.hpp"
 #include "dodge/plan/voronoi_planner.hpp"
 
 namespace dodge::plan {
@@ -18,11 +20,13 @@ std::string cellText(const map::CellGrid& grid, map::CellId id) {
 
 }  // namespace
 
-std::vector<std::string> plannerNames() { return {"voronoi", "darp", "dodge"}; }
+std::vector<std::string> plannerNames() { return {"voronoi", "darp", "mfc", "awstc", "dodge"}; }
 
 std::unique_ptr<Planner> makePlanner(std::string_view name, const PlannerSettings& settings) {
   if (name == "voronoi") return std::make_unique<VoronoiPlanner>();
   if (name == "darp") return std::make_unique<DarpPlanner>();
+  if (name == "mfc") return std::make_unique<MfcPlanner>();
+  if (name == "awstc") return std::make_unique<AwstcPlanner>();
   if (name == "dodge") return std::make_unique<DodgePlanner>(DodgeOptions{settings.policy, settings.sample});
   std::string known;
   for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;

@@ -109,7 +109,7 @@ TEST(Cli, UsageErrorsNameTheOption) {
   EXPECT_NE(unknown.err.find("unknown option '--plannr'"), std::string::npos) << unknown.err;
   const Result planner = dodge({"plan", "--planner", "magic"});
   EXPECT_EQ(planner.status, 2);
-  EXPECT_NE(planner.err.find("--planner: expected one of voronoi, darp, dodge, found 'magic'"), std::string::npos) << planner.err;
+  EXPECT_NE(planner.err.find("--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'"), std::string::npos) << planner.err;
   const Result robots = dodge({"plan", "--terrain", "10x10:1", "--robots", "many"});
   EXPECT_NE(robots.err.find("--robots: expected an integer in [1, 10000], found 'many'"), std::string::npos) << robots.err;
   const Result command = dodge({"plam"});

@@ -1,5 +1,6 @@
-// Properties every planner promises: full coverage, disjoint subareas, each connected and
-// holding its robot's start; and the shared input checks.
+// Properties every planner promises: full coverage, subareas each connected and holding its
+// robot's start, disjoint for the partition planners (MFC's and AWSTC's trees may share path
+// cells); and the shared input checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,7 +15,7 @@
 namespace dodge::plan {
 namespace {
 
-testing::AssertionResult isValidPartition(const Problem& problem, const Partition& partition) {
+testing::AssertionResult isValidPartition(const Problem& problem, const Partition& partition, bool disjoint = true) {
   const map::CellGrid& g = *problem.grid;
   if (partition.subareas.size() != problem.starts.size()) {
     return testing::AssertionFailure() << partition.subareas.size() << " subareas for " << problem.starts.size() << " robots";
@@ -23,14 +24,16 @@ testing::AssertionResult isValidPartition(const Problem& problem, const Partitio
   const map::CellGraph graph(g);
   for (std::size_t k = 0; k < partition.subareas.size(); ++k) {
     const auto& cells = partition.subareas[k].cells;
-    if (!std::is_sorted(cells.begin(), cells.end())) return testing::AssertionFailure() << "robot " << k << ": cells not sorted";
+    if (std::adjacent_find(cells.begin(), cells.end(), std::greater_equal<>()) != cells.end()) {
+      return testing::AssertionFailure() << "robot " << k << ": cells not sorted and unique";
+    }
     if (!std::binary_search(cells.begin(), cells.end(), problem.starts[k])) {
       return testing::AssertionFailure() << "robot " << k << ": subarea lacks its start " << problem.starts[k];
     }
     for (map::CellId c : cells) {
       if (g.blocked(c)) return testing::AssertionFailure() << "robot " << k << ": holds blocked cell " << c;
       auto& o = owner[static_cast<std::size_t>(c)];
-      if (o >= 0) return testing::AssertionFailure() << "cell " << c << " held by robots " << o << " and " << k;
+      if (o >= 0 && disjoint) return testing::AssertionFailure() << "cell " << c << " held by robots " << o << " and " << k;
       o = static_cast<int>(k);
     }
     if (!graph.isConnected(cells)) return testing::AssertionFailure() << "robot " << k << ": subarea not connected";
@@ -41,11 +44,16 @@ testing::AssertionResult isValidPartition(const Problem& problem, const Partitio
   return testing::AssertionSuccess();
 }
 
-class EveryPlanner : public testing::TestWithParam<std::string> {};
+struct PlannerCase {
+  std::string name;
+  bool disjoint;  // subareas never share a cell
+};
+
+class EveryPlanner : public testing::TestWithParam<PlannerCase> {};
 
 TEST_P(EveryPlanner, FullCoverageConnectedSubareasHoldingStarts) {
-  const auto planner = makePlanner(GetParam());
-  EXPECT_EQ(planner->name(), GetParam());
+  const auto planner = makePlanner(GetParam().name);
+  EXPECT_EQ(planner->name(), GetParam().name);
   struct Case {
     int rows, cols, robots;
     std::uint64_t seed;
@@ -54,11 +62,15 @@ TEST_P(EveryPlanner, FullCoverageConnectedSubareasHoldingStarts) {
     const map::Terrain t = map::generateTerrain({c.rows, c.cols, c.seed, c.robots});
     const Problem problem{&t.grid, t.starts, c.seed};
     const Partition p = planner->plan(problem);
-    ASSERT_TRUE(isValidPartition(problem, p)) << c.rows << "x" << c.cols << " seed " << c.seed;
+    ASSERT_TRUE(isValidPartition(problem, p, GetParam().disjoint)) << c.rows << "x" << c.cols << " seed " << c.seed;
     const Metrics m = computeMetrics(t.grid, p);
     EXPECT_TRUE(m.full_coverage);
-    EXPECT_EQ(m.overlap_cells, 0);
+    if (GetParam().disjoint) {
+      EXPECT_EQ(m.overlap_cells, 0);
+    }
     EXPECT_GE(m.ratio, 1.0);
+    // Every robot gets work: a ratio of m would mean one robot covers everything.
+    EXPECT_LT(m.ratio, c.robots) << c.rows << "x" << c.cols << " seed " << c.seed;
     // Same problem, same plan.
     const Partition again = planner->plan(problem);
     for (std::size_t k = 0; k < p.subareas.size(); ++k) EXPECT_EQ(p.subareas[k].cells, again.subareas[k].cells);
@@ -66,23 +78,31 @@ TEST_P(EveryPlanner, FullCoverageConnectedSubareasHoldingStarts) {
 }
 
 TEST_P(EveryPlanner, HandlesASingleRobotAndAMapWithWalls) {
-  const auto planner = makePlanner(GetParam());
+  const auto planner = makePlanner(GetParam().name);
+  const bool disjoint = GetParam().disjoint;
   const map::LoadedMap m = map::parseTextMap(
       "0...#....\n"
       "....#..1.\n"
       "....#....\n"
       ".........\n", "walls");
   Problem problem{&m.grid, {m.grid.id(m.starts[0].cell), m.grid.id(m.starts[1].cell)}, 1};
-  EXPECT_TRUE(isValidPartition(problem, planner->plan(problem)));
+  EXPECT_TRUE(isValidPartition(problem, planner->plan(problem), disjoint));
   problem.starts.resize(1);
   const Partition one = planner->plan(problem);
-  ASSERT_TRUE(isValidPartition(problem, one));
+  ASSERT_TRUE(isValidPartition(problem, one, disjoint));
   EXPECT_EQ(static_cast<int>(one.subareas[0].cells.size()), m.grid.freeCount());
 }
 
-// The partition planners (dodge may overlap; it has its own tests).
-INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner, testing::Values("voronoi", "darp"),
-                         [](const testing::TestParamInfo<std::string>& p) { return p.param; });
+// Every planner but dodge, which needs a policy and has its own tests.
+INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
+                         testing::Values(PlannerCase{"voronoi", true}, PlannerCase{"darp", true}, PlannerCase{"mfc", false},
+                                         PlannerCase{"awstc", false}),
+                         [](const testing::TestParamInfo<PlannerCase>& p) { return p.param.name; });
+
+TEST_P(EveryPlanner, RejectsAnInvalidProblem) {
+  const map::CellGrid g = map::parseTextMap("..#\n###\n..#\n", "split").grid;
+  EXPECT_THROW(makePlanner(GetParam().name)->plan({&g, {0}, 1}), PlanningError);
+}
 
 // Voronoi: ties go to the lower robot index. On a 1x5 corridor with robots at both ends the
 // middle cell is equidistant.
@@ -118,7 +138,7 @@ TEST(MakePlanner, UnknownNameListsTheKnownOnes) {
     makePlanner("magic");
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
-    EXPECT_EQ(std::string(e.what()), "--planner: expected one of voronoi, darp, dodge, found 'magic'");
+    EXPECT_EQ(std::string(e.what()), "--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'");
   }
 }
 
