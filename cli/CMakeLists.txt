@@ -1,5 +1,6 @@
 # The `dodge` command-line tool: commands live in a library so tests can drive them in-process.
 add_library(dodge_cli
+  src/bench_command.cpp
   src/cli.cpp
   src/mission_command.cpp
   src/plan_command.cpp
@@ -9,7 +10,7 @@ add_library(dodge_cli
 )
 add_library(dodge::cli ALIAS dodge_cli)
 target_include_directories(dodge_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_cli PUBLIC dodge::common dodge::train)
+target_link_libraries(dodge_cli PUBLIC dodge::common dodge::train PRIVATE dodge::bench_suite)
 dodge_set_warnings(dodge_cli)
 
 add_executable(dodge main.cpp)

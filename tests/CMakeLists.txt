@@ -11,6 +11,7 @@ dodge_add_gtest(darp_planner_test SOURCES unit/plan/darp_planner_test.cpp LIBS d
 dodge_add_gtest(tree_planners_test SOURCES unit/plan/tree_planners_test.cpp LIBS dodge::common)
 dodge_add_gtest(plan_io_test SOURCES unit/io/plan_io_test.cpp LIBS dodge::common)
 dodge_add_gtest(cli_test SOURCES unit/cli/cli_test.cpp LIBS dodge::cli)
+dodge_add_gtest(suite_test SOURCES unit/bench/suite_test.cpp LIBS dodge::bench_suite)
 dodge_add_gtest(layers_test SOURCES unit/policy/layers_test.cpp LIBS dodge::common)
 dodge_add_gtest(environment_test SOURCES unit/policy/environment_test.cpp LIBS dodge::common)
 dodge_add_gtest(tensor_file_test SOURCES unit/policy/tensor_file_test.cpp LIBS dodge::common)

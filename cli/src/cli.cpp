@@ -1,6 +1,7 @@
 #include "dodge/cli/cli.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <ostream>
 
 #include "commands.hpp"
@@ -20,11 +21,23 @@ constexpr const char* kUsage =
     "  terrain   generate an outdoor-like terrain and write it as a map\n"
     "  mission   write a mission file for dodge-agent from another (robots, starts, speed)\n"
     "  train     train the DODGE policy (REINFORCE, curriculum, checkpoints)\n"
+    "  bench     reproduce the paper's experiments (table1, extension, ablation) for every planner\n"
     "  help      this text\n"
     "\n"
     "`dodge COMMAND --help` describes each command.\n";
 
 }  // namespace
+
+namespace detail {
+
+std::string formatDuration(double seconds) {
+  char buf[32];
+  const long long s = static_cast<long long>(seconds);
+  std::snprintf(buf, sizeof buf, "%lldh%02lldm%02llds", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace detail
 
 std::atomic<bool>& stopRequested() {
   static std::atomic<bool> stop{false};
@@ -43,6 +56,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (command == "terrain") return detail::terrainCommand(rest, out, err);
     if (command == "mission") return detail::missionCommand(rest, out, err);
     if (command == "train") return detail::trainCommand(rest, out, err);
+    if (command == "bench") return detail::benchCommand(rest, out, err);
     err << "dodge: unknown command '" << command << "'\n\n" << kUsage;
     return 2;
   } catch (const Error& e) {

@@ -63,12 +63,6 @@ std::vector<int> sizes(const std::string& text) {
   return out;
 }
 
-std::string duration(double seconds) {
-  char buf[32];
-  const long long s = static_cast<long long>(seconds);
-  std::snprintf(buf, sizeof buf, "%lldh%02lldm%02llds", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
 
 }  // namespace
 
@@ -118,7 +112,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
                   "episodes %lld/%lld  robots %d  %.1f ep/s  reward %.2f  baseline %.2f  uncovered %.2f  overlap %.2f  "
                   "lazy %.0f%%  ETA %s\n",
                   st.episodes, o.episodes, st.robots, rate, st.mean_reward, st.baseline, st.mean_uncovered, st.mean_overlap,
-                  100 * st.lazy_share, duration(eta).c_str());
+                  100 * st.lazy_share, formatDuration(eta).c_str());
     err << line << std::flush;
   });
   err << "dodge train: stopped at episode " << trainer.episodes() << "; wrote " << (o.out_dir / "policy.bin").string() << '\n';

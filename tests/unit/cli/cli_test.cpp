@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -121,12 +122,48 @@ TEST(Cli, UsageErrorsNameTheOption) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command : {"plan", "terrain"}) {
+  for (const char* command : {"plan", "terrain", "bench", "mission", "train"}) {
     const Result r = dodge({command, "--help"});
     EXPECT_EQ(r.status, 0);
     EXPECT_EQ(r.out.rfind("usage: dodge ", 0), 0U) << r.out;
   }
   EXPECT_EQ(dodge({"--help"}).status, 0);
+}
+
+TEST(Cli, BenchWritesTheReportTablesAndCharts) {
+  const TempDir dir;
+  const Result r = dodge({"bench", "table1", "--runs", "2", "--size", "6x6", "--robots", "2,3", "--planners", "voronoi,mfc,dodge",
+                          "--threads", "2", "--out", dir.path().string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("| mfc | 3 | 2 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("12/12 runs 100%"), std::string::npos) << r.err;  // the progress line
+  for (const char* file : {"report.md", "runs.csv", "summary.csv", "ratio.svg", "overlap.svg", "plan-time.svg", "example-voronoi.svg",
+                           "example-mfc.svg", "example-dodge.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / file)) << file;
+  }
+  const std::string runs = slurp((dir.path() / "runs.csv").string());
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 1 + 3 * 2 * 2) << runs;
+  EXPECT_EQ(slurp((dir.path() / "report.md").string()) + "\nwrote " + (dir.path() / "report.md").string() +
+                ", runs.csv, summary.csv and charts\n",
+            r.out);
+}
+
+TEST(Cli, BenchErrorsNameTheOption) {
+  const Result name = dodge({"bench", "table2"});
+  EXPECT_EQ(name.status, 2);
+  EXPECT_NE(name.err.find("bench: expected table1, extension or ablation, found 'table2'"), std::string::npos) << name.err;
+  const Result planner = dodge({"bench", "table1", "--planners", "darp,magic"});
+  EXPECT_NE(planner.err.find("--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'"), std::string::npos)
+      << planner.err;
+  const Result robots = dodge({"bench", "extension", "--robots", "8,x"});
+  EXPECT_NE(robots.err.find("--robots: expected a comma-separated list of team sizes >= 1, found '8,x'"), std::string::npos)
+      << robots.err;
+  const Result variants = dodge({"bench", "ablation", "--variants", "full=/nonexistent/full.policy"});
+  EXPECT_EQ(variants.status, 2);
+  EXPECT_NE(variants.err.find("/nonexistent/full.policy: ablation variant 'full': no such policy file"), std::string::npos)
+      << variants.err;
+  const Result label = dodge({"bench", "ablation", "--variants", "a b=x.policy"});
+  EXPECT_NE(label.err.find("--variants: expected LABEL=FILE"), std::string::npos) << label.err;
 }
 
 TEST(Cli, TerrainWritesARosMapThatLoadsBackIdentically) {

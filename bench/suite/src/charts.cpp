@@ -1,0 +1,130 @@
+// Grouped bar charts of a suite's summary: one group per team size, one bar per planner, in the
+// robot palette of the plan pictures so a planner keeps its colour across charts.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "dodge/bench/suite.hpp"
+#include "dodge/io/plan_svg.hpp"
+
+namespace dodge::bench {
+namespace {
+
+struct Axis {
+  double lo, hi;
+  bool log;
+  double map(double v, double top, double bottom) const {
+    const double a = log ? std::log10(std::max(v, lo)) : v;
+    const double l = log ? std::log10(lo) : lo, h = log ? std::log10(hi) : hi;
+    return bottom - (a - l) / (h - l) * (bottom - top);
+  }
+};
+
+double value(const Summary& s, Measure m) {
+  switch (m) {
+    case Measure::kRatio: return s.ratio_mean;
+    case Measure::kOverlap: return 100.0 * s.overlap_mean;
+    case Measure::kPlanSeconds: return s.seconds_median;
+    case Measure::kTeamReward: return s.team_reward_mean ? -*s.team_reward_mean : 0.0;
+  }
+  return 0.0;
+}
+
+const char* title(Measure m) {
+  switch (m) {
+    case Measure::kRatio: return "ratio (max / ideal max), mean: lower is better, 1 is perfect balance";
+    case Measure::kOverlap: return "overlap rate (% of coverable cells), mean: lower is better";
+    case Measure::kPlanSeconds: return "plan time (s), median, log axis";
+    case Measure::kTeamReward: return "team penalty -R_m (uncovered + overlap cells), mean: 0 is optimal";
+  }
+  return "";
+}
+
+double niceCeil(double v) {
+  if (v <= 0) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double step : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (step * p >= v) return step * p;
+  }
+  return 10.0 * p;
+}
+
+std::string num(double v) {
+  char buf[32];
+  if (v != 0 && (std::fabs(v) < 0.01 || std::fabs(v) >= 1e5)) {
+    std::snprintf(buf, sizeof buf, "%.0e", v);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& summary, Measure measure) {
+  const SuiteSpec& spec = result.spec;
+  const double width = 760, height = 380, left = 64, right = 150, top = 40, bottom = 330;
+  const int groups = static_cast<int>(spec.robots.size());
+  const int bars = static_cast<int>(spec.entries.size());
+
+  double hi = 0, lo = 1e300;
+  for (const Summary& s : summary) {
+    hi = std::max(hi, value(s, measure));
+    if (value(s, measure) > 0) lo = std::min(lo, value(s, measure));
+  }
+  Axis axis{0.0, niceCeil(hi * 1.05), false};
+  if (measure == Measure::kRatio) axis.lo = 1.0, axis.hi = std::max(1.1, 1.0 + niceCeil((hi - 1.0) * 1.05));
+  if (measure == Measure::kPlanSeconds) {
+    axis.log = true;
+    axis.lo = std::pow(10.0, std::floor(std::log10(std::min(lo, 1.0) > 0 && lo < 1e300 ? lo : 1e-3)));
+    axis.hi = std::pow(10.0, std::ceil(std::log10(std::max(hi, axis.lo * 10))));
+  }
+
+  std::ostringstream svg;
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
+      << width << ' ' << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << spec.name << ", " << spec.rows << "x" << spec.cols << " cells, "
+      << spec.runs << " runs: " << title(measure) << "</text>\n";
+  // Grid lines and tick labels.
+  std::vector<double> ticks;
+  if (axis.log) {
+    for (double t = axis.lo; t <= axis.hi * 1.0001; t *= 10) ticks.push_back(t);
+  } else {
+    for (int i = 0; i <= 5; ++i) ticks.push_back(axis.lo + (axis.hi - axis.lo) * i / 5.0);
+  }
+  for (double t : ticks) {
+    const double y = axis.map(t, top, bottom);
+    svg << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << width - right << "\" y2=\"" << y
+        << "\" stroke=\"#ddd\"/>\n<text x=\"" << left - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << num(t) << "</text>\n";
+  }
+  const double group_w = (width - right - left) / std::max(1, groups);
+  const double bar_w = group_w * 0.8 / std::max(1, bars);
+  for (int g = 0; g < groups; ++g) {
+    const double gx = left + g * group_w + group_w * 0.1;
+    svg << "<text x=\"" << gx + group_w * 0.4 << "\" y=\"" << bottom + 18 << "\" text-anchor=\"middle\">" << spec.robots[static_cast<std::size_t>(g)]
+        << " robots</text>\n";
+    for (const Summary& s : summary) {
+      if (s.robots != spec.robots[static_cast<std::size_t>(g)]) continue;
+      const double v = value(s, measure);
+      const double x = gx + s.entry * bar_w;
+      const double y = axis.map(v, top, bottom);
+      svg << "<rect x=\"" << x << "\" y=\"" << std::min(y, bottom) << "\" width=\"" << bar_w * 0.9 << "\" height=\""
+          << std::max(0.0, bottom - y) << "\" fill=\"" << io::robotColour(s.entry) << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n"
+          << "<text x=\"" << x + bar_w * 0.45 << "\" y=\"" << std::min(y, bottom) - 3 << "\" text-anchor=\"middle\" font-size=\"9\">"
+          << num(v) << "</text>\n";
+    }
+  }
+  svg << "<line x1=\"" << left << "\" y1=\"" << bottom << "\" x2=\"" << width - right << "\" y2=\"" << bottom << "\" stroke=\"#333\"/>\n";
+  for (int e = 0; e < bars; ++e) {
+    const double y = top + 10 + e * 20;
+    svg << "<rect x=\"" << width - right + 16 << "\" y=\"" << y - 10 << "\" width=\"14\" height=\"14\" fill=\"" << io::robotColour(e)
+        << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n<text x=\"" << width - right + 36 << "\" y=\"" << y + 2 << "\">"
+        << spec.entries[static_cast<std::size_t>(e)].label << "</text>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+}  // namespace dodge::bench

@@ -1,0 +1,308 @@
+#include "dodge/bench/suite.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "dodge/core/error.hpp"
+#include "dodge/map/terrain.hpp"
+#include "dodge/policy/environment.hpp"
+#include "dodge/policy/episode.hpp"
+#include "dodge/policy/policy_file.hpp"
+
+namespace dodge::bench {
+namespace {
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+  return v[i];
+}
+
+std::filesystem::path policyPath(const Entry& e) {
+  return e.policy.empty() ? policy::defaultPolicyPath() : std::filesystem::path(e.policy);
+}
+
+// One planning job: team size index, entry, run.
+struct Job {
+  std::size_t team = 0;
+  int entry = 0;
+  int run = 0;
+};
+
+}  // namespace
+
+SuiteSpec defaultSpec(const std::string& name) {
+  const std::vector<Entry> planners{{"voronoi", "voronoi", ""}, {"darp", "darp", ""}, {"mfc", "mfc", ""},
+                                    {"awstc", "awstc", ""},     {"dodge", "dodge", ""}};
+  if (name == "table1") return SuiteSpec{name, 49, 49, {8, 14, 20}, 100, 1, planners, 1, false};
+  if (name == "extension") return SuiteSpec{name, 40, 40, {12, 16, 20}, 20, 1, planners, 1, false};
+  if (name == "ablation") {
+    const std::filesystem::path dir = policy::defaultPolicyPath().parent_path() / "ablation";
+    std::vector<Entry> variants;
+    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string()});
+    return SuiteSpec{name, 20, 20, {4}, 20, 1, variants, 1, true};
+  }
+  throw UsageError("bench: expected table1, extension or ablation, found '" + name + "'");
+}
+
+SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
+  if (spec.rows <= 0 || spec.cols <= 0) throw UsageError("bench: map size: expected at least 1x1 cells");
+  if (spec.runs <= 0) throw UsageError("bench: --runs: expected at least 1, found " + std::to_string(spec.runs));
+  if (spec.entries.empty()) throw UsageError("bench: no planners to compare");
+  if (spec.robots.empty()) throw UsageError("bench: no team sizes");
+  if (spec.threads <= 0) throw UsageError("bench: --threads: expected at least 1, found " + std::to_string(spec.threads));
+
+  std::vector<Job> jobs;
+  for (std::size_t t = 0; t < spec.robots.size(); ++t) {
+    for (int e = 0; e < static_cast<int>(spec.entries.size()); ++e) {
+      for (int r = 0; r < spec.runs; ++r) jobs.push_back({t, e, r});
+    }
+  }
+  // The learned planner's runs take far the longest: start them first so no thread is left
+  // with one at the end. The order changes timings only, never results.
+  std::vector<std::size_t> order(jobs.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto cost = [&](std::size_t j) {
+    return spec.entries[static_cast<std::size_t>(jobs[j].entry)].planner == "dodge" ? spec.robots[jobs[j].team] : -1;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+
+  SuiteResult result{spec, std::vector<RunResult>(jobs.size()), {}};
+  std::vector<std::optional<plan::Partition>> example_of(spec.entries.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex mutex;
+  int finished = 0;
+
+  auto worker = [&] {
+    std::map<int, std::unique_ptr<plan::Planner>> planners;
+    std::map<int, policy::LoadedPolicy> policies;
+    try {
+      for (std::size_t i = next++; i < jobs.size() && !failed; i = next++) {
+        const Job& job = jobs[order[i]];
+        const Entry& entry = spec.entries[static_cast<std::size_t>(job.entry)];
+        auto& planner = planners[job.entry];
+        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false});
+        const int robots = spec.robots[job.team];
+        const std::uint64_t seed = spec.first_seed + static_cast<std::uint64_t>(job.run);
+        const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, seed, robots});
+        const plan::Problem problem{&terrain.grid, terrain.starts, seed};
+        const auto t0 = std::chrono::steady_clock::now();
+        plan::Partition partition = planner->plan(problem);
+        const auto t1 = std::chrono::steady_clock::now();
+        RunResult& out = result.runs[order[i]];
+        out.entry = job.entry;
+        out.robots = robots;
+        out.seed = seed;
+        out.metrics = plan::computeMetrics(terrain.grid, partition);
+        out.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
+        if (spec.team_reward && entry.planner == "dodge") {
+          auto it = policies.find(job.entry);
+          if (it == policies.end()) {
+            it = policies.emplace(job.entry, policy::loadPolicy(policyPath(entry))).first;
+          }
+          const policy::LoadedPolicy& p = it->second;
+          std::vector<int> ids(static_cast<std::size_t>(robots));
+          std::iota(ids.begin(), ids.end(), 0);
+          policy::CoverageEnv env(terrain.grid, terrain.starts, ids, p.config.envConfig(true));
+          policy::EpisodeRunner<float> runner(p.config);
+          runner.play(p.params, env, policy::Decoding::kGreedy, nullptr, false);
+          out.team_reward = env.reward();
+        }
+        const std::lock_guard lock(mutex);
+        if (job.team == 0 && job.run == 0) example_of[static_cast<std::size_t>(job.entry)] = std::move(partition);
+        ++finished;
+        if (progress) progress(finished, static_cast<int>(jobs.size()));
+      }
+    } catch (...) {
+      const std::lock_guard lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  const int threads = std::min<int>(spec.threads, static_cast<int>(jobs.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  for (std::size_t e = 0; e < spec.entries.size(); ++e) {
+    result.examples.push_back({static_cast<int>(e), spec.robots[0], spec.first_seed, std::move(*example_of[e])});
+  }
+  return result;
+}
+
+std::vector<Summary> summarize(const SuiteResult& result) {
+  std::vector<Summary> rows;
+  const SuiteSpec& spec = result.spec;
+  for (int robots : spec.robots) {
+    for (int e = 0; e < static_cast<int>(spec.entries.size()); ++e) {
+      Summary s;
+      s.entry = e;
+      s.robots = robots;
+      std::vector<double> seconds;
+      double reward = 0;
+      int rewarded = 0;
+      for (const RunResult& r : result.runs) {
+        if (r.entry != e || r.robots != robots) continue;
+        const plan::Metrics& m = r.metrics;
+        ++s.runs;
+        s.ideal_max += m.ideal_max;
+        s.max += m.max;
+        s.min += m.min;
+        s.ratio_mean += m.ratio;
+        s.ratio_worst = std::max(s.ratio_worst, m.ratio);
+        s.overlap_mean += m.overlap_rate;
+        s.overlap_worst = std::max(s.overlap_worst, m.overlap_rate);
+        s.full_coverage_runs += m.full_coverage ? 1 : 0;
+        seconds.push_back(m.plan_seconds);
+        if (r.team_reward) {
+          reward += *r.team_reward;
+          ++rewarded;
+        }
+      }
+      if (s.runs == 0) continue;
+      const double n = s.runs;
+      s.ideal_max /= n;
+      s.max /= n;
+      s.min /= n;
+      s.ratio_mean /= n;
+      s.overlap_mean /= n;
+      s.seconds_median = quantile(seconds, 0.5);
+      s.seconds_p10 = quantile(seconds, 0.1);
+      s.seconds_p90 = quantile(seconds, 0.9);
+      if (rewarded > 0) s.team_reward_mean = reward / rewarded;
+      rows.push_back(s);
+    }
+  }
+  return rows;
+}
+
+std::optional<PaperRow> paperTable1(const std::string& label, int robots) {
+  struct Row {
+    const char* label;
+    int robots;
+    PaperRow row;
+  };
+  // Table I of the paper: 98x98 mini-cells, 100 runs per row; path lengths in mini-cells.
+  static const Row kRows[] = {
+      {"darp", 8, {1079, 1082, 1078, 1.003, "-"}},      {"mfc", 8, {1079, 1247, 873, 1.16, "-"}},
+      {"awstc", 8, {1032, 1080, 1076, 1.047, "< 4.66%"}}, {"dodge", 8, {1081, 1216, 880, 1.13, "< 0.02%"}},
+      {"darp", 14, {616, 620, 616, 1.006, "-"}},        {"mfc", 14, {616, 746, 464, 1.21, "-"}},
+      {"awstc", 14, {600, 644, 640, 1.073, "< 7.33%"}}, {"dodge", 14, {618, 684, 460, 1.11, "< 0.03%"}},
+      {"darp", 20, {431, 434, 430, 1.007, "-"}},        {"mfc", 20, {431, 551, 296, 1.28, "-"}},
+      {"awstc", 20, {420, 464, 460, 1.1045, "< 10.47%"}}, {"dodge", 20, {432, 496, 284, 1.15, "< 0.09%"}},
+  };
+  for (const Row& r : kRows) {
+    if (label == r.label && robots == r.robots) return r.row;
+  }
+  return std::nullopt;
+}
+
+std::string markdownReport(const SuiteResult& result, const std::vector<Summary>& summary) {
+  const SuiteSpec& spec = result.spec;
+  std::ostringstream md;
+  md << "# dodge bench " << spec.name << "\n\n"
+     << spec.rows << "x" << spec.cols << " cells (" << 2 * spec.rows << "x" << 2 * spec.cols
+     << " mini-cells), outdoor-like terrain with 10% obstacles, random starts; " << spec.runs
+     << " runs per row on terrain seeds " << spec.first_seed << "-" << spec.first_seed + static_cast<std::uint64_t>(spec.runs) - 1
+     << " (run `dodge plan --terrain " << spec.rows << "x" << spec.cols << ":SEED --robots M --planner P --seed SEED` to replay one). "
+     << "Path lengths in mini-cells; ratio = max / ideal max; overlap rate = overlap / coverable cells; plan time in seconds "
+     << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".\n\n";
+  if (spec.team_reward) {
+    md << "| variant | APF | HG | robots | runs | team reward mean | ratio mean | ratio worst | overlap rate mean | full coverage | plan s median |\n"
+       << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  } else {
+    md << "| planner | robots | runs | ideal max | max | min | ratio mean | ratio worst | overlap rate mean | overlap rate worst | "
+          "full coverage | plan s median | plan s p10-p90 |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  }
+  for (const Summary& s : summary) {
+    const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
+    if (spec.team_reward) {
+      std::string apf = "?", hg = "?";
+      if (e.planner == "dodge") {
+        const auto p = policy::loadPolicy(policyPath(e));
+        apf = p.config.use_apf ? "yes" : "no";
+        hg = p.config.use_hg ? "yes" : "no";
+      }
+      md << "| " << e.label << " | " << apf << " | " << hg << " | " << s.robots << " | " << s.runs << " | "
+         << (s.team_reward_mean ? format("%.3f", *s.team_reward_mean) : "") << " | " << format("%.4f", s.ratio_mean) << " | "
+         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | " << s.full_coverage_runs << "/"
+         << s.runs << " | " << format("%.3f", s.seconds_median) << " |\n";
+    } else {
+      md << "| " << e.label << " | " << s.robots << " | " << s.runs << " | " << format("%.1f", s.ideal_max) << " | "
+         << format("%.1f", s.max) << " | " << format("%.1f", s.min) << " | " << format("%.4f", s.ratio_mean) << " | "
+         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | "
+         << format("%.3f%%", 100 * s.overlap_worst) << " | " << s.full_coverage_runs << "/" << s.runs << " | "
+         << format("%.3f", s.seconds_median) << " | " << format("%.3f", s.seconds_p10) << "-" << format("%.3f", s.seconds_p90)
+         << " |\n";
+    }
+  }
+  bool any_paper = false;
+  for (const Summary& s : summary) any_paper = any_paper || paperTable1(spec.entries[static_cast<std::size_t>(s.entry)].planner, s.robots);
+  if (spec.name == "table1" && any_paper) {
+    md << "\nBeside the paper's Table I (98x98 mini-cells, 100 runs; its overlap column as printed):\n\n"
+       << "| planner | robots | paper max | ours max | paper min | ours min | paper ratio | ours ratio | paper overlap | ours overlap |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const Summary& s : summary) {
+      const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
+      const auto paper = paperTable1(e.planner, s.robots);
+      if (!paper) continue;
+      md << "| " << e.label << " | " << s.robots << " | " << format("%.0f", paper->max) << " | " << format("%.1f", s.max) << " | "
+         << format("%.0f", paper->min) << " | " << format("%.1f", s.min) << " | " << format("%.4g", paper->ratio) << " | "
+         << format("%.4f", s.ratio_mean) << " | " << paper->overlap << " | " << format("%.3f%%", 100 * s.overlap_mean) << " |\n";
+    }
+  }
+  return md.str();
+}
+
+std::string runsCsv(const SuiteResult& result) {
+  std::ostringstream csv;
+  csv << "planner,rows,cols,robots,seed,ideal_max,max,min,ratio,overlap_cells,overlap_rate,uncovered_cells,full_coverage,plan_seconds,"
+         "team_reward\n";
+  for (const RunResult& r : result.runs) {
+    const plan::Metrics& m = r.metrics;
+    csv << result.spec.entries[static_cast<std::size_t>(r.entry)].label << ',' << result.spec.rows << ',' << result.spec.cols << ','
+        << r.robots << ',' << r.seed << ',' << format("%.2f", m.ideal_max) << ',' << m.max << ',' << m.min << ','
+        << format("%.6f", m.ratio) << ',' << m.overlap_cells << ',' << format("%.6f", m.overlap_rate) << ',' << m.uncovered_cells
+        << ',' << (m.full_coverage ? 1 : 0) << ',' << format("%.4f", m.plan_seconds) << ','
+        << (r.team_reward ? format("%.4f", *r.team_reward) : "") << '\n';
+  }
+  return csv.str();
+}
+
+std::string summaryCsv(const SuiteResult& result, const std::vector<Summary>& summary) {
+  std::ostringstream csv;
+  csv << "planner,robots,runs,ideal_max,max,min,ratio_mean,ratio_worst,overlap_rate_mean,overlap_rate_worst,full_coverage_runs,"
+         "plan_seconds_median,plan_seconds_p10,plan_seconds_p90,team_reward_mean\n";
+  for (const Summary& s : summary) {
+    csv << result.spec.entries[static_cast<std::size_t>(s.entry)].label << ',' << s.robots << ',' << s.runs << ','
+        << format("%.2f", s.ideal_max) << ',' << format("%.2f", s.max) << ',' << format("%.2f", s.min) << ','
+        << format("%.6f", s.ratio_mean) << ',' << format("%.6f", s.ratio_worst) << ',' << format("%.6f", s.overlap_mean) << ','
+        << format("%.6f", s.overlap_worst) << ',' << s.full_coverage_runs << ',' << format("%.4f", s.seconds_median) << ','
+        << format("%.4f", s.seconds_p10) << ',' << format("%.4f", s.seconds_p90) << ','
+        << (s.team_reward_mean ? format("%.4f", *s.team_reward_mean) : "") << '\n';
+  }
+  return csv.str();
+}
+
+}  // namespace dodge::bench

@@ -1,0 +1,218 @@
+// dodge bench: the paper's experiments on seeded terrains, every planner on the same ones, with
+// tables, CSV, charts and one example partition per planner.
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <ostream>
+#include <thread>
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "dodge/bench/suite.hpp"
+#include "dodge/core/args.hpp"
+#include "dodge/core/error.hpp"
+#include "dodge/io/plan_json.hpp"
+#include "dodge/io/plan_svg.hpp"
+#include "dodge/map/terrain.hpp"
+#include "dodge/route/stc.hpp"
+
+namespace dodge::cli::detail {
+namespace {
+
+std::string benchHelp() {
+  return "usage: dodge bench table1|extension|ablation [--runs N] [--planners LIST] [--threads T] [--out DIR]\n"
+         "                  [--first-seed S] [--size RxC] [--robots LIST] [--policy FILE] [--variants LIST]\n"
+         "\n"
+         "Reproduces the paper's experiments on seeded outdoor terrains (10% obstacles, random\n"
+         "starts), the same terrains for every planner:\n"
+         "  table1     Table I: 49x49 cells (98x98 mini-cells), 8, 14, 20 robots, 100 runs\n"
+         "  extension  Fig. 4: 40x40 cells, 12, 16, 20 robots, 20 runs\n"
+         "  ablation   Fig. 3: 20x20 cells, 4 robots, 20 runs, the trained variants full, apf,\n"
+         "             hg, none (configs/policy/ablation/VARIANT.policy)\n"
+         "Prints a Markdown table and writes into DIR: report.md, runs.csv (one row per run),\n"
+         "summary.csv, ratio.svg, overlap.svg, plan-time.svg (team-reward.svg for the ablation)\n"
+         "and example-PLANNER.svg. Exits 1 if some run left a cell uncovered.\n"
+         "\n"
+         "options:\n"
+         "  --runs N              terrains per team size (seeds S..S+N-1)\n"
+         "  --planners LIST       comma-separated, of voronoi,darp,mfc,awstc,dodge (default all)\n"
+         "  --threads T           worker threads (default: every core); results do not depend on it\n"
+         "  --out DIR             output folder (default out/bench/NAME)\n"
+         "  --first-seed S        first terrain seed (default 1)\n"
+         "  --size RxC            map size in cells instead of the experiment's\n"
+         "  --robots LIST         team sizes instead of the experiment's, e.g. 8,14,20\n"
+         "  --policy FILE         dodge's policy (default configs/policy/dodge.policy or $DODGE_POLICY)\n"
+         "  --variants LIST       ablation: LABEL=FILE,... policies to compare instead of the defaults\n"
+         "  --help                this text\n";
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t from = 0;
+  while (from <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    items.push_back(text.substr(from, comma - from));
+    from = comma + 1;
+  }
+  return items;
+}
+
+bool isLabel(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
+  }
+  return true;
+}
+
+// A bar redrawn in place on a terminal; elsewhere a line every tenth of the way.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::ostream& err) : err_(err), tty_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+
+  void operator()(int done, int total) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int tenth = done * 10 / total;
+    if (!tty_ && tenth == last_tenth_ && done != total) return;
+    last_tenth_ = tenth;
+    const int width = 30, filled = done * width / total;
+    const double eta = done > 0 ? elapsed / done * (total - done) : 0.0;
+    char line[160];
+    std::snprintf(line, sizeof line, "%s[%s%s] %d/%d runs %3d%%  elapsed %s  ETA %s%s", tty_ ? "\r" : "",
+                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                  std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total, done * 100 / total,
+                  formatDuration(elapsed).c_str(), formatDuration(eta).c_str(), tty_ && done != total ? "" : "\n");
+    err_ << line << std::flush;
+  }
+
+ private:
+  std::ostream& err_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  int last_tenth_ = -1;
+};
+
+void writeExample(const bench::SuiteResult& result, const bench::Example& ex, const std::filesystem::path& path) {
+  const bench::SuiteSpec& spec = result.spec;
+  const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, ex.seed, ex.robots});
+  io::PlanRecord record;
+  record.planner = spec.entries[static_cast<std::size_t>(ex.entry)].label;
+  record.map_source = "terrain " + std::to_string(spec.rows) + "x" + std::to_string(spec.cols) + ":" + std::to_string(ex.seed);
+  record.grid = &terrain.grid;
+  record.starts = terrain.starts;
+  record.partition = ex.partition;
+  record.metrics = plan::computeMetrics(terrain.grid, record.partition);
+  for (std::size_t k = 0; k < terrain.starts.size(); ++k) {
+    record.robot_ids.push_back(static_cast<int>(k));
+    record.routes.push_back({static_cast<int>(k), route::buildStcRoute(terrain.grid, record.partition.subareas[k].cells, terrain.starts[k])});
+  }
+  io::writeTextFile(path, io::planToSvg(record));
+}
+
+}  // namespace
+
+int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+  if (!argv.empty() && (argv[0] == "--help" || argv[0] == "-h")) {
+    out << benchHelp();
+    return 0;
+  }
+  if (argv.empty() || argv[0].starts_with("--")) throw UsageError("bench: expected table1, extension or ablation first\n" + benchHelp());
+  const std::string name = argv[0];
+  const Args args("dodge bench " + name, std::vector<std::string>(argv.begin() + 1, argv.end()),
+                  {"--runs", "--planners", "--threads", "--out", "--first-seed", "--size", "--robots", "--policy", "--variants"},
+                  {"--help"});
+  if (args.has("--help")) {
+    out << benchHelp();
+    return 0;
+  }
+  bench::SuiteSpec spec = bench::defaultSpec(name);
+  spec.runs = static_cast<int>(args.integer("--runs", 1, 100000, spec.runs));
+  spec.first_seed = static_cast<std::uint64_t>(args.integer("--first-seed", 1, 1LL << 62, 1));
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  spec.threads = static_cast<int>(args.integer("--threads", 1, 1024, cores));
+  if (const auto size = args.value("--size")) {
+    const map::TerrainSpec t = map::parseTerrainSpec(*size + ":1");
+    spec.rows = t.rows;
+    spec.cols = t.cols;
+  }
+  if (const auto list = args.value("--robots")) {
+    spec.robots.clear();
+    for (const std::string& item : splitList(*list)) {
+      int m = 0;
+      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), m);
+      if (ec != std::errc() || end != item.data() + item.size() || m < 1) {
+        throw UsageError("--robots: expected a comma-separated list of team sizes >= 1, found '" + *list + "'");
+      }
+      spec.robots.push_back(m);
+    }
+  }
+  if (name == "ablation") {
+    if (args.has("--planners")) throw UsageError("--planners: the ablation compares policies; use --variants LABEL=FILE,...");
+    if (const auto list = args.value("--variants")) {
+      spec.entries.clear();
+      for (const std::string& item : splitList(*list)) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
+          throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
+        }
+        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1)});
+      }
+    }
+    for (const bench::Entry& e : spec.entries) {
+      if (!std::filesystem::exists(e.policy)) {
+        throw InputError(e.policy + ": ablation variant '" + e.label + "': no such policy file\n"
+                         "hint: train the variants (configs/policy/README.md, \"Ablation\") or pass --variants LABEL=FILE,...");
+      }
+    }
+  } else {
+    if (args.has("--variants")) throw UsageError("--variants: only the ablation takes variants");
+    if (const auto list = args.value("--planners")) {
+      spec.entries.clear();
+      for (const std::string& item : splitList(*list)) {
+        const auto known = plan::plannerNames();
+        if (std::find(known.begin(), known.end(), item) == known.end()) plan::makePlanner(item);  // throws, naming the known ones
+        spec.entries.push_back({item, item, ""});
+      }
+    }
+    for (bench::Entry& e : spec.entries) {
+      if (e.planner == "dodge") e.policy = args.valueOr("--policy", "");
+    }
+  }
+  const std::filesystem::path dir = args.valueOr("--out", "out/bench/" + name);
+  std::filesystem::create_directories(dir);
+
+  err << "dodge bench " << name << ": " << spec.rows << "x" << spec.cols << " cells, robots";
+  for (int m : spec.robots) err << ' ' << m;
+  err << ", " << spec.entries.size() << (name == "ablation" ? " variants" : " planners") << ", " << spec.runs << " runs each, "
+      << spec.threads << " threads\n";
+  ProgressBar bar(err);
+  const bench::SuiteResult result = bench::runSuite(spec, [&](int done, int total) { bar(done, total); });
+  const std::vector<bench::Summary> summary = bench::summarize(result);
+
+  const std::string report = bench::markdownReport(result, summary);
+  io::writeTextFile(dir / "report.md", report);
+  io::writeTextFile(dir / "runs.csv", bench::runsCsv(result));
+  io::writeTextFile(dir / "summary.csv", bench::summaryCsv(result, summary));
+  io::writeTextFile(dir / "ratio.svg", bench::barChartSvg(result, summary, bench::Measure::kRatio));
+  io::writeTextFile(dir / "overlap.svg", bench::barChartSvg(result, summary, bench::Measure::kOverlap));
+  io::writeTextFile(dir / "plan-time.svg", bench::barChartSvg(result, summary, bench::Measure::kPlanSeconds));
+  if (spec.team_reward) io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
+  for (const bench::Example& ex : result.examples) {
+    writeExample(result, ex, dir / ("example-" + spec.entries[static_cast<std::size_t>(ex.entry)].label + ".svg"));
+  }
+  out << report << "\nwrote " << (dir / "report.md").string() << ", runs.csv, summary.csv and charts\n";
+
+  int incomplete = 0;
+  for (const bench::RunResult& r : result.runs) incomplete += r.metrics.full_coverage ? 0 : 1;
+  if (incomplete > 0) {
+    err << "dodge bench: " << incomplete << " runs left cells uncovered (see runs.csv, full_coverage = 0)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace dodge::cli::detail
