@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <thread>
 #include <unistd.h>
@@ -34,8 +35,10 @@ std::string benchHelp() {
          "  ablation   Fig. 3: 20x20 cells, 4 robots, 20 runs, the trained variants full, apf,\n"
          "             hg, none (configs/policy/ablation/VARIANT.policy)\n"
          "Prints a Markdown table and writes into DIR: report.md, runs.csv (one row per run),\n"
-         "summary.csv, ratio.svg, overlap.svg, plan-time.svg (team-reward.svg for the ablation)\n"
-         "and example-PLANNER.svg. Exits 1 if some run left a cell uncovered.\n"
+         "summary.csv, ratio.svg, overlap.svg, plan-time.svg and example-PLANNER.svg; for the\n"
+         "ablation also team-reward.svg and, when each policy has its learning curve beside it\n"
+         "(VARIANT.curve.csv, or curve.csv in its training folder), learning-curves.svg.\n"
+         "Exits 1 if some run left a cell uncovered.\n"
          "\n"
          "options:\n"
          "  --runs N              terrains per team size (seeds S..S+N-1)\n"
@@ -95,6 +98,15 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
   int last_tenth_ = -1;
 };
+
+// A variant's learning curve: VARIANT.curve.csv beside VARIANT.policy, or the curve.csv of the
+// training folder a policy.bin was exported into.
+std::optional<std::filesystem::path> curveOf(const std::filesystem::path& policy) {
+  for (const auto& csv : {std::filesystem::path(policy).replace_extension(".curve.csv"), policy.parent_path() / "curve.csv"}) {
+    if (std::filesystem::exists(csv)) return csv;
+  }
+  return std::nullopt;
+}
 
 void writeExample(const bench::SuiteResult& result, const bench::Example& ex, const std::filesystem::path& path) {
   const bench::SuiteSpec& spec = result.spec;
@@ -200,7 +212,14 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   io::writeTextFile(dir / "ratio.svg", bench::barChartSvg(result, summary, bench::Measure::kRatio));
   io::writeTextFile(dir / "overlap.svg", bench::barChartSvg(result, summary, bench::Measure::kOverlap));
   io::writeTextFile(dir / "plan-time.svg", bench::barChartSvg(result, summary, bench::Measure::kPlanSeconds));
-  if (spec.team_reward) io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
+  if (spec.team_reward) {
+    io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
+    std::vector<bench::Curve> curves;
+    for (const bench::Entry& e : spec.entries) {
+      if (const auto csv = curveOf(e.policy)) curves.push_back({e.label, csv->string()});
+    }
+    if (curves.size() == spec.entries.size()) io::writeTextFile(dir / "learning-curves.svg", bench::learningCurvesSvg(curves));
+  }
   for (const bench::Example& ex : result.examples) {
     writeExample(result, ex, dir / ("example-" + spec.entries[static_cast<std::size_t>(ex.entry)].label + ".svg"));
   }

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "dodge/bench/suite.hpp"
+#include "dodge/core/error.hpp"
 #include "dodge/io/plan_svg.hpp"
 
 namespace dodge::bench {
@@ -122,6 +126,65 @@ std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& s
     svg << "<rect x=\"" << width - right + 16 << "\" y=\"" << y - 10 << "\" width=\"14\" height=\"14\" fill=\"" << io::robotColour(e)
         << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n<text x=\"" << width - right + 36 << "\" y=\"" << y + 2 << "\">"
         << spec.entries[static_cast<std::size_t>(e)].label << "</text>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+std::string learningCurvesSvg(const std::vector<Curve>& curves) {
+  struct Series {
+    std::vector<double> x, y;
+  };
+  std::vector<Series> series;
+  double xmax = 1, ymin = -1;
+  for (const Curve& c : curves) {
+    std::ifstream in(c.csv);
+    if (!in) throw InputError(c.csv + ": cannot read the learning curve of '" + c.label + "'");
+    Series s;
+    std::string line;
+    std::getline(in, line);  // header
+    for (int number = 2; std::getline(in, line); ++number) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      char* end1 = nullptr;
+      char* end4 = nullptr;
+      const double x = cells.size() > 4 ? std::strtod(cells[1].c_str(), &end1) : 0.0;
+      const double y = cells.size() > 4 ? std::strtod(cells[4].c_str(), &end4) : 0.0;
+      if (cells.size() < 5 || end1 == cells[1].c_str() || end4 == cells[4].c_str()) {
+        throw InputError(c.csv + ":" + std::to_string(number) + ": expected update,episodes,robots,mean_reward,baseline,..., found '" +
+                         line + "'");
+      }
+      s.x.push_back(x);
+      s.y.push_back(y);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+    }
+    series.push_back(std::move(s));
+  }
+  const double width = 800, height = 400, left = 64, right = 130, top = 36, bottom = 360;
+  const double ylo = -niceCeil(-ymin);
+  const auto px = [&](double v) { return left + (width - left - right) * v / xmax; };
+  const auto py = [&](double v) { return top + (bottom - top) * (v / ylo); };
+  std::ostringstream svg;
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" font-family=\"sans-serif\" "
+      << "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"" << left
+      << "\" y=\"20\" font-size=\"14\">team reward R_m (EMA baseline) against training episodes: 0 is optimal</text>\n";
+  for (int k = 0; k <= 5; ++k) {
+    const double v = ylo * k / 5.0, e = xmax * k / 5.0;
+    svg << "<line x1=\"" << left << "\" x2=\"" << width - right << "\" y1=\"" << py(v) << "\" y2=\"" << py(v) << "\" stroke=\"#ddd\"/>"
+        << "<text x=\"" << left - 6 << "\" y=\"" << py(v) + 4 << "\" text-anchor=\"end\">" << num(v) << "</text>\n"
+        << "<text x=\"" << px(e) << "\" y=\"" << bottom + 16 << "\" text-anchor=\"middle\">" << num(std::round(e)) << "</text>\n";
+  }
+  svg << "<text x=\"" << (left + width - right) / 2 << "\" y=\"" << height - 6 << "\" text-anchor=\"middle\">episodes</text>\n";
+  static constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const char* colour = kColours[i % std::size(kColours)];
+    svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.6\" points=\"";
+    for (std::size_t j = 0; j < series[i].x.size(); ++j) svg << px(series[i].x[j]) << ',' << py(series[i].y[j]) << ' ';
+    svg << "\"/>\n<line x1=\"" << width - right + 14 << "\" x2=\"" << width - right + 34 << "\" y1=\"" << top + 10 + 20 * i
+        << "\" y2=\"" << top + 10 + 20 * i << "\" stroke=\"" << colour << "\" stroke-width=\"3\"/><text x=\"" << width - right + 40
+        << "\" y=\"" << top + 14 + 20 * i << "\">" << curves[i].label << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
+#include "temp_dir.hpp"
 
 namespace dodge::bench {
 namespace {
@@ -117,6 +119,26 @@ TEST(Suite, PaperTable1FiguresAreThePublishedOnes) {
   EXPECT_DOUBLE_EQ(paperTable1("dodge", 20)->max, 496);
   EXPECT_FALSE(paperTable1("voronoi", 8).has_value());
   EXPECT_FALSE(paperTable1("darp", 9).has_value());
+}
+
+TEST(Suite, LearningCurvesPlotEveryVariantAndNameABadRow) {
+  const testing_support::TempDir dir;
+  const std::string good = (dir.path() / "a.curve.csv").string(), bad = (dir.path() / "b.curve.csv").string();
+  std::ofstream(good) << "update,episodes,robots,mean_reward,baseline\n1,32,4,-50,-50\n2,64,4,-40,-45\n";
+  std::ofstream(bad) << "update,episodes,robots,mean_reward,baseline\n1,32,4,-50,-50\n2,64,4\n";
+  const std::string svg = learningCurvesSvg({{"full", good}, {"none", good}});
+  int lines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+  EXPECT_EQ(lines, 2);
+  EXPECT_NE(svg.find(">full</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">none</text>"), std::string::npos);
+  try {
+    learningCurvesSvg({{"full", good}, {"broken", bad}});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), bad + ":3: expected update,episodes,robots,mean_reward,baseline,..., found '2,64,4'");
+  }
+  EXPECT_THROW(learningCurvesSvg({{"missing", (dir.path() / "none.csv").string()}}), InputError);
 }
 
 TEST(Suite, RejectsAnInvalidSpec) {

@@ -105,4 +105,13 @@ std::string summaryCsv(const SuiteResult& result, const std::vector<Summary>& su
 enum class Measure { kRatio, kOverlap, kPlanSeconds, kTeamReward };
 std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& summary, Measure measure);
 
+// Fig. 3 itself: the EMA baseline (team reward) against episodes of several training runs, from
+// their curve.csv files (dodge train's columns; episodes and baseline are read). Throws
+// dodge::InputError naming the file and line of a missing file or a malformed row.
+struct Curve {
+  std::string label;
+  std::string csv;
+};
+std::string learningCurvesSvg(const std::vector<Curve>& curves);
+
 }  // namespace dodge::bench
