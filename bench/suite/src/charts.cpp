@@ -56,7 +56,10 @@ double niceCeil(double v) {
 
 std::string num(double v) {
   char buf[32];
-  if (v != 0 && (std::fabs(v) < 0.01 || std::fabs(v) >= 1e5)) {
+  if (v == 0) return "0";  // never "-0"
+  if (std::fabs(v) >= 1000 && std::fabs(v) < 1e7) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  } else if (std::fabs(v) < 0.01 || std::fabs(v) >= 1e7) {
     std::snprintf(buf, sizeof buf, "%.0e", v);
   } else {
     std::snprintf(buf, sizeof buf, "%.3g", v);
