@@ -81,10 +81,14 @@ std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& s
     if (value(s, measure) > 0) lo = std::min(lo, value(s, measure));
   }
   Axis axis{0.0, niceCeil(hi * 1.05), false};
-  if (measure == Measure::kRatio) axis.lo = 1.0, axis.hi = std::max(1.1, 1.0 + niceCeil((hi - 1.0) * 1.05));
+  if (measure == Measure::kRatio) {
+    axis.lo = 1.0;
+    axis.hi = std::max(1.1, 1.0 + niceCeil((hi - 1.0) * 1.05));
+  }
   if (measure == Measure::kPlanSeconds) {
     axis.log = true;
-    axis.lo = std::pow(10.0, std::floor(std::log10(std::min(lo, 1.0) > 0 && lo < 1e300 ? lo : 1e-3)));
+    const double smallest = lo < 1e300 ? lo : 1e-3;  // no positive time at all: start at 1 ms
+    axis.lo = std::pow(10.0, std::floor(std::log10(smallest)));
     axis.hi = std::pow(10.0, std::ceil(std::log10(std::max(hi, axis.lo * 10))));
   }
 

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
@@ -235,15 +236,17 @@ std::string markdownReport(const SuiteResult& result, const std::vector<Summary>
           "full coverage | plan s median | plan s p10-p90 |\n"
        << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   }
+  // The ablation's switches, read once per variant from its policy file.
+  std::vector<std::pair<std::string, std::string>> switches(spec.entries.size(), {"?", "?"});
+  for (std::size_t i = 0; spec.team_reward && i < spec.entries.size(); ++i) {
+    if (spec.entries[i].planner != "dodge") continue;
+    const policy::PolicyConfig config = policy::loadPolicy(policyPath(spec.entries[i])).config;
+    switches[i] = {config.use_apf ? "yes" : "no", config.use_hg ? "yes" : "no"};
+  }
   for (const Summary& s : summary) {
     const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
     if (spec.team_reward) {
-      std::string apf = "?", hg = "?";
-      if (e.planner == "dodge") {
-        const auto p = policy::loadPolicy(policyPath(e));
-        apf = p.config.use_apf ? "yes" : "no";
-        hg = p.config.use_hg ? "yes" : "no";
-      }
+      const auto& [apf, hg] = switches[static_cast<std::size_t>(s.entry)];
       md << "| " << e.label << " | " << apf << " | " << hg << " | " << s.robots << " | " << s.runs << " | "
          << (s.team_reward_mean ? format("%.3f", *s.team_reward_mean) : "") << " | " << format("%.4f", s.ratio_mean) << " | "
          << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | " << s.full_coverage_runs << "/"

@@ -71,12 +71,18 @@ MfcResult MfcPlanner::solve(const Problem& problem) const {
   std::vector<BfsTree> own;
   own.reserve(m);
   for (CellId s : problem.starts) own.push_back(bfsTree(graph, std::span<const CellId>(&s, 1)));
-  std::vector<char> is_start(n, 0);
-  for (CellId s : problem.starts) is_start[static_cast<std::size_t>(s)] = 1;
+  std::vector<int> start_of(n, -1);  // robot whose start the cell is
+  for (std::size_t k = 0; k < m; ++k) start_of[static_cast<std::size_t>(problem.starts[k])] = static_cast<int>(k);
+  // The robot whose forest tree holds each cell: the same for every bound.
+  std::vector<int> root_of(n, -1);
+  for (CellId id : forest.order) {
+    const auto c = static_cast<std::size_t>(id);
+    root_of[c] = start_of[c] >= 0 ? start_of[c] : root_of[static_cast<std::size_t>(forest.parent[c])];
+  }
 
   std::vector<int> weight(n);
-  std::vector<int> comp(n);     // component of a cell, -1 in a residual tree
-  std::vector<int> root_of(n);  // robot whose residual tree holds the cell
+  std::vector<int> comp(n);              // component of a cell, -1 in a residual tree
+  std::vector<int> comp_index(n, -1);    // component cut at the cell, -1 where none is
   std::vector<char> in_tree(n);
   MfcResult best;
   int best_max = std::numeric_limits<int>::max();
@@ -87,7 +93,7 @@ MfcResult MfcPlanner::solve(const Problem& problem) const {
     std::vector<CellId> cut_at;
     for (auto it = forest.order.rbegin(); it != forest.order.rend(); ++it) {
       const auto c = static_cast<std::size_t>(*it);
-      if (is_start[c]) continue;
+      if (start_of[c] >= 0) continue;
       if (weight[c] >= bound) {
         cut_at.push_back(*it);
         weight[c] = 0;
@@ -98,23 +104,16 @@ MfcResult MfcPlanner::solve(const Problem& problem) const {
     }
     if (cut_at.size() > m) continue;  // more components than robots: B too small
     const int components = static_cast<int>(cut_at.size());
-    std::vector<char> is_cut(n, 0);
-    std::vector<int> comp_index(n, -1);
-    for (int i = 0; i < components; ++i) {
-      is_cut[static_cast<std::size_t>(cut_at[static_cast<std::size_t>(i)])] = 1;
-      comp_index[static_cast<std::size_t>(cut_at[static_cast<std::size_t>(i)])] = i;
-    }
+    for (int i = 0; i < components; ++i) comp_index[static_cast<std::size_t>(cut_at[static_cast<std::size_t>(i)])] = i;
     for (CellId id : forest.order) {
       const auto c = static_cast<std::size_t>(id);
-      if (is_start[c]) {
+      if (start_of[c] >= 0) {
         comp[c] = -1;
-        root_of[c] = static_cast<int>(std::find(problem.starts.begin(), problem.starts.end(), id) - problem.starts.begin());
       } else {
-        const auto p = static_cast<std::size_t>(forest.parent[c]);
-        comp[c] = is_cut[c] ? comp_index[c] : comp[p];
-        root_of[c] = root_of[p];
+        comp[c] = comp_index[c] >= 0 ? comp_index[c] : comp[static_cast<std::size_t>(forest.parent[c])];
       }
     }
+    for (CellId c : cut_at) comp_index[static_cast<std::size_t>(c)] = -1;
 
     // Step 3: which robots may take which component, nearest first (ties to the lower index).
     std::vector<std::vector<int>> near_dist(static_cast<std::size_t>(components), std::vector<int>(m, std::numeric_limits<int>::max()));
