@@ -24,6 +24,7 @@ add_library(dodge_common
   src/plan/mfc_planner.cpp
   src/plan/awstc_planner.cpp
   src/plan/dodge_planner.cpp
+  src/plan/overlap_trim.cpp
   src/io/plan_json.cpp
   src/io/plan_svg.cpp
   src/policy/environment.cpp

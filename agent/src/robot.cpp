@@ -5,6 +5,8 @@
 #include <type_traits>
 #include <variant>
 
+#include "dodge/plan/overlap_trim.hpp"
+
 namespace dodge::agent {
 
 std::string_view toString(RobotPhase phase) {
@@ -363,17 +365,21 @@ void Robot::stamp(Clock::time_point now) {
   if (!planning_started_ && protocol_.state() != ProtocolState::joining) planning_started_ = now;
   if (protocol_.state() != ProtocolState::planned) return;
   if (recorded_any_ && protocol_.epoch() < recorded_epoch_) return;
-  // This epoch's planning has ended on the replica: every robot records every participant's plan.
+  // This epoch's planning has ended on the replica: every robot records every participant's plan,
+  // trimmed of double claims the same way on every robot (the replicas are equal).
   const EpochProblem& problem = protocol_.problem();
+  const policy::CoverageEnv& replica = protocol_.replica();
+  plan::Partition partition = replica.partition();
+  if (!mission_->planning.keep_overlap) plan::trimOverlaps(replica.grid(), problem.starts, partition);
   std::vector<std::vector<map::CellId>> subareas;
-  for (std::size_t k = 0; k < problem.ids.size(); ++k) subareas.push_back(protocol_.replica().chosen(static_cast<int>(k)));
+  for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
   ledger_.recordPlan(problem, subareas);
   recorded_epoch_ = protocol_.epoch() + 1;
   recorded_any_ = true;
   if (protocol_.epoch() == 0) planning_ended_ = now;
   if (!protocol_.participating()) return;
   const int me = protocol_.myIndex();
-  executor_.emplace(*mission_, mission_hash_, protocol_.epoch(), my_id_, protocol_.replica().chosen(me),
+  executor_.emplace(*mission_, mission_hash_, protocol_.epoch(), my_id_, subareas[static_cast<std::size_t>(me)],
                     problem.starts[static_cast<std::size_t>(me)], protocol_.digest());
   executor_->start(*transport_, now);
   protocol_.setActivity(executor_->finished() ? heartbeat_state::kDone : heartbeat_state::kExecuting, executor_->covered());

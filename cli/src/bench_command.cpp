@@ -27,13 +27,15 @@ namespace {
 std::string benchHelp() {
   return "usage: dodge bench table1|extension|ablation [--runs N] [--planners LIST] [--threads T] [--out DIR]\n"
          "                  [--first-seed S] [--size RxC] [--robots LIST] [--policy FILE] [--variants LIST]\n"
+         "                  [--keep-overlap]\n"
          "\n"
          "Reproduces the paper's experiments on seeded outdoor terrains (10% obstacles, random\n"
          "starts), the same terrains for every planner:\n"
          "  table1     Table I: 49x49 cells (98x98 mini-cells), 8, 14, 20 robots, 100 runs\n"
          "  extension  Fig. 4: 40x40 cells, 12, 16, 20 robots, 20 runs\n"
          "  ablation   Fig. 3: 20x20 cells, 4 robots, 20 runs, the trained variants full, apf,\n"
-         "             hg, none (configs/policy/ablation/VARIANT.policy)\n"
+         "             hg, none (configs/policy/ablation/VARIANT.policy), compared as trained:\n"
+         "             their overlaps are not trimmed\n"
          "Prints a Markdown table and writes into DIR: report.md, runs.csv (one row per run),\n"
          "summary.csv, ratio.svg, overlap.svg, plan-time.svg and example-PLANNER.svg; for the\n"
          "ablation also team-reward.svg and, when each policy has its learning curve beside it\n"
@@ -50,6 +52,7 @@ std::string benchHelp() {
          "  --robots LIST         team sizes instead of the experiment's, e.g. 8,14,20\n"
          "  --policy FILE         dodge's policy (default configs/policy/dodge.policy or $DODGE_POLICY)\n"
          "  --variants LIST       ablation: LABEL=FILE,... policies to compare instead of the defaults\n"
+         "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
          "  --help                this text\n";
 }
 
@@ -136,7 +139,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const std::string name = argv[0];
   const Args args("dodge bench " + name, std::vector<std::string>(argv.begin() + 1, argv.end()),
                   {"--runs", "--planners", "--threads", "--out", "--first-seed", "--size", "--robots", "--policy", "--variants"},
-                  {"--help"});
+                  {"--help", "--keep-overlap"});
   if (args.has("--help")) {
     out << benchHelp();
     return 0;
@@ -171,7 +174,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
         if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
           throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
         }
-        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1)});
+        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1), true});
       }
     }
     for (const bench::Entry& e : spec.entries) {
@@ -191,7 +194,9 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
       }
     }
     for (bench::Entry& e : spec.entries) {
-      if (e.planner == "dodge") e.policy = args.valueOr("--policy", "");
+      if (e.planner != "dodge") continue;
+      e.policy = args.valueOr("--policy", "");
+      e.keep_overlap = args.has("--keep-overlap");
     }
   }
   const std::filesystem::path dir = args.valueOr("--out", "out/bench/" + name);

@@ -31,6 +31,9 @@ std::string planHelp() {
          "  --policy FILE         dodge: trained policy (default configs/policy/dodge.policy,\n"
          "                        or $DODGE_POLICY)\n"
          "  --sample              dodge: sample actions (seeded by --seed) instead of greedy\n"
+         "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
+         "                        (default: each is kept in one subarea where the others stay\n"
+         "                        connected without it)\n"
          "  --out FILE            plan as JSON: metrics, subareas, routes\n"
          "  --svg FILE            picture of obstacles, subareas, starts and routes\n"
          "  --routes FILE         route waypoints in world coordinates as CSV\n"
@@ -53,14 +56,14 @@ void printMetricsTable(std::ostream& out, const std::string& planner, const plan
 int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
   const Args args("dodge plan", argv,
                   {"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--policy", "--out", "--svg", "--routes"},
-                  {"--help", "--sample"});
+                  {"--help", "--sample", "--keep-overlap"});
   if (args.has("--help")) {
     out << planHelp();
     return 0;
   }
   const Scenario s = loadScenario(args);
   const auto planner =
-      plan::makePlanner(args.valueOr("--planner", "darp"), plan::PlannerSettings{args.valueOr("--policy", ""), args.has("--sample")});
+      plan::makePlanner(args.valueOr("--planner", "darp"), plan::PlannerSettings{args.valueOr("--policy", ""), args.has("--sample"), args.has("--keep-overlap")});
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -35,6 +35,8 @@ planning:
   gamma: 0.2          # gamma of eq. (10): a number in [0, 1]
   greedy: true        # true: greedy decoding; false: sample actions, seeded by `seed`
   seed: 1             # a non-negative integer
+  keep_overlap: false # false: a cell claimed twice is kept in one subarea where the others
+                      # stay connected without it; true: subareas as the policy chose them
 
 timing:
   heartbeat_period_ms: 100   # an integer in 10..10000

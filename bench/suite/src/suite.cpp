@@ -57,7 +57,7 @@ SuiteSpec defaultSpec(const std::string& name) {
   if (name == "ablation") {
     const std::filesystem::path dir = policy::defaultPolicyPath().parent_path() / "ablation";
     std::vector<Entry> variants;
-    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string()});
+    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string(), true});
     return SuiteSpec{name, 20, 20, {4}, 20, 1, variants, 1, true};
   }
   throw UsageError("bench: expected table1, extension or ablation, found '" + name + "'");
@@ -101,7 +101,7 @@ SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
         const Job& job = jobs[order[i]];
         const Entry& entry = spec.entries[static_cast<std::size_t>(job.entry)];
         auto& planner = planners[job.entry];
-        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false});
+        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false, entry.keep_overlap});
         const int robots = spec.robots[job.team];
         const std::uint64_t seed = spec.first_seed + static_cast<std::uint64_t>(job.run);
         const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, seed, robots});
@@ -227,7 +227,13 @@ std::string markdownReport(const SuiteResult& result, const std::vector<Summary>
      << " runs per row on terrain seeds " << spec.first_seed << "-" << spec.first_seed + static_cast<std::uint64_t>(spec.runs) - 1
      << " (run `dodge plan --terrain " << spec.rows << "x" << spec.cols << ":SEED --robots M --planner P --seed SEED` to replay one). "
      << "Path lengths in mini-cells; ratio = max / ideal max; overlap rate = overlap / coverable cells; plan time in seconds "
-     << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".\n\n";
+     << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".";
+  // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
+  const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
+  if (dodge != spec.entries.end()) {
+    md << (dodge->keep_overlap ? " DODGE subareas as the policy chose them." : " DODGE cells claimed twice trimmed (plan::trimOverlaps).");
+  }
+  md << "\n\n";
   if (spec.team_reward) {
     md << "| variant | APF | HG | robots | runs | team reward mean | ratio mean | ratio worst | overlap rate mean | full coverage | plan s median |\n"
        << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -3,6 +3,7 @@
 #include <numeric>
 
 #include "dodge/core/error.hpp"
+#include "dodge/plan/overlap_trim.hpp"
 
 namespace dodge::plan {
 
@@ -24,7 +25,9 @@ Partition DodgePlanner::plan(const Problem& problem) const {
   policy::EpisodeRunner<float> runner(policy_.config);
   Rng rng(problem.seed);
   runner.play(policy_.params, env, options_.sample ? policy::Decoding::kSample : policy::Decoding::kGreedy, &rng, false);
-  return env.partition();
+  Partition partition = env.partition();
+  if (!options_.keep_overlap) trimOverlaps(*problem.grid, problem.starts, partition);
+  return partition;
 }
 
 }  // namespace dodge::plan

@@ -11,6 +11,7 @@
 #include "dodge/agent/executor.hpp"
 #include "dodge/agent/memory_transport.hpp"
 #include "dodge/config/mission.hpp"
+#include "dodge/plan/overlap_trim.hpp"
 
 namespace dodge::agent {
 namespace {
@@ -72,18 +73,29 @@ struct Fleet {
   Clock::time_point now{};
 };
 
-TEST(Robot, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
-  Fleet f(quickMission());
+// Both ways of handling cells claimed twice: trimmed (the default) and kept.
+class RobotPlans : public testing::TestWithParam<bool> {};
+
+TEST_P(RobotPlans, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
+  config::Mission mission = quickMission();
+  mission.planning.keep_overlap = GetParam();
+  Fleet f(mission);
   f.run(20000);
   std::set<std::pair<int, int>> driven;
+  std::size_t planned_cells = 0;
+  std::size_t claimed_cells = 0;
   for (const auto& r : f.robots) {
     ASSERT_EQ(r->phase(), RobotPhase::finished) << "robot " << r->protocol().myId();
     const Executor& ex = *r->executor();
     const auto id = static_cast<std::uint32_t>(r->protocol().myId());
-    // The plan is the robot's cells of the replica, its digest the replica's.
-    const auto& cells = r->protocol().replica().chosen(r->protocol().myIndex());
-    EXPECT_EQ(std::set<int>(ex.plan().subarea_cells.begin(), ex.plan().subarea_cells.end()),
-              std::set<int>(cells.begin(), cells.end()));
+    // The plan is the robot's cells of the replica, trimmed of double claims unless the mission
+    // keeps them; its digest is the replica's.
+    const policy::CoverageEnv& replica = r->protocol().replica();
+    plan::Partition expected = replica.partition();
+    if (!GetParam()) plan::trimOverlaps(replica.grid(), r->protocol().problem().starts, expected);
+    EXPECT_EQ(ex.plan().subarea_cells, expected.subareas[static_cast<std::size_t>(r->protocol().myIndex())].cells);
+    planned_cells += ex.plan().subarea_cells.size();
+    claimed_cells += replica.chosen(r->protocol().myIndex()).size();
     EXPECT_EQ(ex.plan().route.size(), 4 * ex.plan().subarea_cells.size());
     EXPECT_EQ(ex.plan().replica_digest, f.robots[0]->protocol().digest());
     ASSERT_EQ(f.observer.plans.count(id), 1U);
@@ -106,7 +118,16 @@ TEST(Robot, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
     EXPECT_TRUE(r->fleetSettled(f.now));
   }
   EXPECT_EQ(driven.size(), static_cast<std::size_t>(4 * f.mission.grid.freeCount()));
+  // The first-candidate chooser claims cells twice on this mission: trimming drops some.
+  if (GetParam()) {
+    EXPECT_EQ(planned_cells, claimed_cells);
+  } else {
+    EXPECT_LT(planned_cells, claimed_cells);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Overlap, RobotPlans, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& p) { return p.param ? "Kept" : "Trimmed"; });
 
 TEST(Robot, ItWaitsForPeersStillDrivingAndNotForSilentOnes) {
   Fleet f(quickMission(20));

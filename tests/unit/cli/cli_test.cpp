@@ -92,6 +92,28 @@ TEST(Cli, TheShippedPolicyPlansWithFullCoverage) {
   EXPECT_NE(r.out.find("| yes |"), std::string::npos) << r.out;
 }
 
+// The overlap rate (percent) of `dodge plan`'s summary row for `planner`.
+double overlapRate(const std::string& out, const std::string& planner) {
+  const std::size_t row = out.find("| " + planner + " |");
+  if (row == std::string::npos) return -1.0;
+  std::size_t at = row;
+  for (int bar = 0; bar < 6; ++bar) at = out.find('|', at + 1);
+  return std::stod(out.substr(at + 1));
+}
+
+// The shipped policy claims cells twice on this terrain; by default they are trimmed.
+TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
+  const std::vector<std::string> base{"plan", "--terrain", "20x20:1", "--robots", "8", "--planner", "dodge"};
+  const Result trimmed = dodge(base);
+  std::vector<std::string> keep = base;
+  keep.push_back("--keep-overlap");
+  const Result kept = dodge(keep);
+  ASSERT_EQ(trimmed.status, 0) << trimmed.err;
+  ASSERT_EQ(kept.status, 0) << kept.err;
+  EXPECT_LT(overlapRate(trimmed.out, "dodge"), overlapRate(kept.out, "dodge")) << trimmed.out << kept.out;
+  EXPECT_GT(overlapRate(kept.out, "dodge"), 0.0) << kept.out;
+}
+
 TEST(Cli, ExplicitStartsAreChecked) {
   const Result ok = dodge({"plan", "--terrain", "10x10:1", "--starts", "0,0;9,9", "--planner", "voronoi"});
   EXPECT_EQ(ok.status, 0) << ok.err;

@@ -145,6 +145,7 @@ TEST(MissionTest, LeftOutKeysTakeTheirDefaults) {
   EXPECT_DOUBLE_EQ(mission.planning.gamma, 0.2);
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);
+  EXPECT_FALSE(mission.planning.keep_overlap);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 100);
   EXPECT_EQ(mission.timing.dead_after_ms, 1000);
   EXPECT_EQ(mission.timing.start_timeout_s, 30);
@@ -165,7 +166,7 @@ TEST(MissionTest, EmptySectionsAndAnEmptyPolicyTakeTheDefaults) {
 TEST(MissionTest, ReadsEveryOption) {
   const Mission mission =
       parse(withRest("policy: /opt/dodge/fleet.policy\n"
-                     "planning: {lookahead: 0, gamma: 1, greedy: FALSE, seed: 18446744073709551615}\n"
+                     "planning: {lookahead: 0, gamma: 1, greedy: FALSE, seed: 18446744073709551615, keep_overlap: true}\n"
                      "timing: {heartbeat_period_ms: 250, dead_after_ms: 501, start_timeout_s: 3600}\n"
                      "execution: {speed_cells_per_s: 2.5}\n"
                      "replan: {participants: all}\n"));
@@ -174,6 +175,7 @@ TEST(MissionTest, ReadsEveryOption) {
   EXPECT_DOUBLE_EQ(mission.planning.gamma, 1.0);
   EXPECT_FALSE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 18446744073709551615ULL);
+  EXPECT_TRUE(mission.planning.keep_overlap);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 250);
   EXPECT_EQ(mission.timing.dead_after_ms, 501);
   EXPECT_EQ(mission.timing.start_timeout_s, 3600);
@@ -505,6 +507,11 @@ TEST(MissionOptionsErrorTest, GreedyIsTrueOrFalse) {
             "mission.yaml:9:11: planning.greedy: expected true or false, found 'yes'");
 }
 
+TEST(MissionOptionsErrorTest, KeepOverlapIsTrueOrFalse) {
+  EXPECT_EQ(missionError(withRest("planning:\n  keep_overlap: 1\n")),
+            "mission.yaml:9:17: planning.keep_overlap: expected true or false, found '1'");
+}
+
 TEST(MissionOptionsErrorTest, SeedIsANonNegativeInteger) {
   EXPECT_EQ(missionError(withRest("planning:\n  seed: -3\n")),
             "mission.yaml:9:9: planning.seed: expected a non-negative integer, found '-3'");
@@ -595,6 +602,7 @@ class MissionHashTest : public ::testing::Test {
       "  gamma: 0.2\n"
       "  greedy: true\n"
       "  seed: 1\n"
+      "  keep_overlap: false\n"
       "timing:\n"
       "  heartbeat_period_ms: 100\n"
       "  dead_after_ms: 1000\n"
@@ -648,6 +656,7 @@ TEST_F(MissionHashTest, EachThingRobotsAgreeOnChangesIt) {
       {"gamma: 0.2", "gamma: 0.25"},
       {"greedy: true", "greedy: false"},
       {"seed: 1", "seed: 2"},
+      {"keep_overlap: false", "keep_overlap: true"},
       {"heartbeat_period_ms: 100", "heartbeat_period_ms: 110"},
       {"dead_after_ms: 1000", "dead_after_ms: 1001"},
       {"start_timeout_s: 30", "start_timeout_s: 31"},

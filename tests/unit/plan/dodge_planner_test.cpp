@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "dodge/core/error.hpp"
@@ -37,6 +38,35 @@ TEST(DodgePlanner, CoversEverythingWithConnectedSubareasHoldingStarts) {
     // Greedy decoding is deterministic.
     EXPECT_EQ(planner.plan(problem).subareas[0].cells, p.subareas[0].cells);
   }
+  std::filesystem::remove(path);
+}
+
+// By default a cell the policy claimed twice is trimmed from all holders but one where it can be;
+// keep_overlap gives the policy's subareas as chosen. Both cover everything.
+TEST(DodgePlanner, TrimsDoubleClaimsUnlessAskedToKeepThem) {
+  const auto path = untrainedPolicy();
+  const DodgePlanner trimmed(DodgeOptions{path, false});
+  const DodgePlanner kept(DodgeOptions{path, false, true});
+  int kept_overlap = 0;
+  int trimmed_overlap = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const map::Terrain t = map::generateTerrain({8, 9, seed, 3});
+    const Problem problem{&t.grid, t.starts, seed};
+    const Partition a = kept.plan(problem);
+    const Partition b = trimmed.plan(problem);
+    const Metrics ma = computeMetrics(t.grid, a);
+    const Metrics mb = computeMetrics(t.grid, b);
+    EXPECT_TRUE(mb.full_coverage) << "seed " << seed;
+    EXPECT_LE(mb.max, ma.max) << "seed " << seed;
+    for (std::size_t k = 0; k < a.subareas.size(); ++k) {
+      EXPECT_TRUE(std::includes(a.subareas[k].cells.begin(), a.subareas[k].cells.end(), b.subareas[k].cells.begin(),
+                                b.subareas[k].cells.end()))
+          << "seed " << seed << " robot " << k;
+    }
+    kept_overlap += ma.overlap_cells;
+    trimmed_overlap += mb.overlap_cells;
+  }
+  EXPECT_LT(trimmed_overlap, kept_overlap);  // untrained weights claim cells twice
   std::filesystem::remove(path);
 }
 

@@ -22,6 +22,8 @@
 //     gamma: 0.2               #   gamma of eq. (10): a number in [0, 1]
 //     greedy: true             #   true or false; false samples actions, seeded by `seed`
 //     seed: 1                  #   a non-negative integer (up to 2^64 - 1)
+//     keep_overlap: false      #   true or false; false keeps a cell claimed twice in one subarea
+//                              #   where the others stay connected (plan::trimOverlaps)
 //   timing:                    # optional, as are all its keys
 //     heartbeat_period_ms: 100 #   an integer in 10..10000
 //     dead_after_ms: 1000      #   an integer in 1..600000, above 2 x heartbeat_period_ms: a peer
@@ -58,6 +60,7 @@ struct PlanningOptions {
   double gamma = 0.2;      // gamma of eq. (10); [0, 1]
   bool greedy = true;      // greedy decoding; false samples actions seeded by `seed`
   std::uint64_t seed = 1;  // the plan's random choices
+  bool keep_overlap = false;  // true: subareas as the policy chose them; false: plan::trimOverlaps after
 };
 
 struct TimingOptions {

@@ -51,6 +51,7 @@ std::vector<std::string> plannerNames();
 struct PlannerSettings {
   std::string policy;   // dodge: policy file; empty for the default (policy::defaultPolicyPath())
   bool sample = false;  // dodge: sample actions (seeded by Problem::seed) instead of greedy decoding
+  bool keep_overlap = false;  // dodge: keep cells the policy claimed twice in every holder (no trimOverlaps)
 };
 
 // Creates a planner by name; throws dodge::UsageError naming the known planners otherwise, and

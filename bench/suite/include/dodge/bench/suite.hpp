@@ -4,7 +4,8 @@
 //   table1     Table I: 49x49 cells (98x98 mini-cells), 8, 14 and 20 robots, random starts.
 //   extension  Fig. 4: 40x40 cells, 12, 16 and 20 robots.
 //   ablation   Fig. 3: 20x20 cells, 4 robots, the four trained variants (full, APF only, HG only,
-//              neither), each evaluated greedily with the switches its policy file carries.
+//              neither), each evaluated greedily with the switches its policy file carries and
+//              without the overlap trim, so that the policies themselves are compared.
 // Run r of a team of m robots plays terrain "ROWSxCOLS:(first_seed + r)" with m robots, exactly
 // what `dodge plan --terrain ROWSxCOLS:SEED --robots m --seed SEED` plans, so any row can be
 // replayed alone. Runs spread over worker threads; every result but the measured plan time is
@@ -26,6 +27,7 @@ struct Entry {
   std::string label;    // name in tables and charts
   std::string planner;  // plan::makePlanner name
   std::string policy;   // dodge: policy file (empty: the default policy)
+  bool keep_overlap = false;  // dodge: the policy's subareas as chosen, no trimOverlaps (the ablation)
 };
 
 struct SuiteSpec {
