@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
 
 #include "dodge/core/error.hpp"
@@ -58,10 +57,9 @@ TEST(DodgePlanner, TrimsDoubleClaimsUnlessAskedToKeepThem) {
     const Metrics mb = computeMetrics(t.grid, b);
     EXPECT_TRUE(mb.full_coverage) << "seed " << seed;
     EXPECT_LE(mb.max, ma.max) << "seed " << seed;
-    for (std::size_t k = 0; k < a.subareas.size(); ++k) {
-      EXPECT_TRUE(std::includes(a.subareas[k].cells.begin(), a.subareas[k].cells.end(), b.subareas[k].cells.begin(),
-                                b.subareas[k].cells.end()))
-          << "seed " << seed << " robot " << k;
+    const map::CellGraph graph(t.grid);
+    for (std::size_t k = 0; k < b.subareas.size(); ++k) {
+      EXPECT_TRUE(graph.isConnected(b.subareas[k].cells)) << "seed " << seed << " robot " << k;
     }
     kept_overlap += ma.overlap_cells;
     trimmed_overlap += mb.overlap_cells;

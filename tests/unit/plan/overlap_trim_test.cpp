@@ -19,17 +19,22 @@ Partition partitionOf(std::vector<std::vector<map::CellId>> cells) {
   return p;
 }
 
-// What trimOverlaps promises for `after`, trimmed from `before`: each subarea a subset of what it
-// was, still connected and holding its start, the same cells covered, the longest route not
-// longer, and no shared cell left that one of its holders could have dropped.
+// What trimOverlaps promises for `after`, trimmed from `before`: the same cells covered, each
+// subarea still connected and holding its start, gaining only cells others held before, the
+// longest route not longer, and no shared cell left that one of its holders could have dropped.
 testing::AssertionResult isTrimmed(const map::CellGrid& grid, const std::vector<map::CellId>& starts, const Partition& before,
                                    const Partition& after) {
   const map::CellGraph graph(grid);
   const Metrics mb = computeMetrics(grid, before);
   const Metrics ma = computeMetrics(grid, after);
-  if (ma.uncovered_cells != mb.uncovered_cells) {
-    return testing::AssertionFailure() << ma.uncovered_cells << " cells uncovered after, " << mb.uncovered_cells << " before";
+  if (ma.overlap_cells > mb.overlap_cells) return testing::AssertionFailure() << "overlap grew";
+  std::vector<int> held_before(static_cast<std::size_t>(grid.size()), 0);
+  std::vector<int> held_after(static_cast<std::size_t>(grid.size()), 0);
+  for (std::size_t k = 0; k < before.subareas.size(); ++k) {
+    for (const map::CellId c : before.subareas[k].cells) held_before[static_cast<std::size_t>(c)] = 1;
+    for (const map::CellId c : after.subareas[k].cells) held_after[static_cast<std::size_t>(c)] = 1;
   }
+  if (held_before != held_after) return testing::AssertionFailure() << "the covered cells changed";
   if (ma.max > mb.max) return testing::AssertionFailure() << "longest route grew from " << mb.max << " to " << ma.max;
   std::vector<int> holders(static_cast<std::size_t>(grid.size()), 0);
   for (const Subarea& s : after.subareas) {
@@ -39,7 +44,13 @@ testing::AssertionResult isTrimmed(const map::CellGrid& grid, const std::vector<
     const auto& a = after.subareas[k].cells;
     const auto& b = before.subareas[k].cells;
     if (!std::is_sorted(a.begin(), a.end())) return testing::AssertionFailure() << "robot " << k << ": not sorted";
-    if (!std::includes(b.begin(), b.end(), a.begin(), a.end())) return testing::AssertionFailure() << "robot " << k << ": gained cells";
+    for (const map::CellId c : a) {
+      if (std::binary_search(b.begin(), b.end(), c)) continue;
+      const bool held = std::any_of(before.subareas.begin(), before.subareas.end(), [&](const Subarea& s) {
+        return std::binary_search(s.cells.begin(), s.cells.end(), c);
+      });
+      if (!held) return testing::AssertionFailure() << "robot " << k << ": gained cell " << c << " nobody held";
+    }
     if (!std::binary_search(a.begin(), a.end(), starts[k])) return testing::AssertionFailure() << "robot " << k << ": lost its start";
     if (!graph.isConnected(a)) return testing::AssertionFailure() << "robot " << k << ": not connected";
     for (const map::CellId c : a) {
@@ -90,7 +101,25 @@ TEST(TrimOverlaps, TheLargerHolderDropsTheCell) {
   EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{2, 3, 6, 7}));
 }
 
-// A cell both subareas need to stay connected stays in both: coverage and routes come first.
+// Robot 0 runs along the corridor and over robot 1's cell (1, 1), which both need: robot 0 hands
+// (1, 1) and the cell beyond it to robot 1, whose subarea stays connected through (1, 1).
+TEST(TrimOverlaps, ACutCellAndWhatLiesBeyondGoToTheOtherHolder) {
+  const map::CellGrid g = map::parseTextMap(
+      "#.###\n"
+      ".....\n"
+      "#.###\n", "tee").grid;
+  const std::vector<map::CellId> starts{g.id({1, 4}), g.id({0, 1})};
+  Partition p = partitionOf({{g.id({1, 0}), g.id({1, 1}), g.id({1, 2}), g.id({1, 3}), g.id({1, 4})},
+                             {g.id({0, 1}), g.id({1, 1}), g.id({2, 1})}});
+  const Partition before = p;
+  EXPECT_EQ(trimOverlaps(g, starts, p), 1);
+  EXPECT_EQ(p.subareas[0].cells, (std::vector<map::CellId>{g.id({1, 2}), g.id({1, 3}), g.id({1, 4})}));
+  EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{g.id({0, 1}), g.id({1, 0}), g.id({1, 1}), g.id({2, 1})}));
+  EXPECT_TRUE(isTrimmed(g, starts, before, p));
+}
+
+// A cell both subareas need stays in both when handing it over would make the receiver larger
+// than the largest subarea: coverage and the longest route come first.
 TEST(TrimOverlaps, ACellEveryHolderNeedsStaysShared) {
   const map::CellGrid g = map::parseTextMap(
       "#.#\n"

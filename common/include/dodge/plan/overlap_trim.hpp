@@ -1,11 +1,18 @@
 #pragma once
 // A cell that several subareas hold needs one sweep, not several. Learned and tree-growing
 // planners can claim a cell twice (DODGE's candidates, eq. (2), include other robots' cells);
-// this pass keeps such a cell in one holder and drops it from the others wherever dropping it
-// leaves the subarea 4-connected and keeps the robot's start, so every STC route still exists
-// and every free cell stays covered. The largest subarea sheds first: the overlap goes and the
-// longest route gets shorter, never longer. Deterministic (ties: lower robot index, then lower
-// cell id), so every robot that runs it on the same plan gets the same subareas.
+// this pass takes the extra claims back while every subarea stays 4-connected and keeps its
+// start, so every STC route still exists and the same cells stay covered. Two moves, repeated
+// until neither applies:
+//   drop       a shared cell leaves a holder that stays connected without it; the largest
+//              subarea sheds first.
+//   hand over  a shared cell c that holder a needs (a cut cell of a): a gives c and the part of
+//              its subarea beyond c to another holder b, connected to it through c, when b then
+//              has no more cells than the largest subarea. The largest a first, then the
+//              smallest b after.
+// Neither move makes the longest route longer; each removes at least one surplus claim, so the
+// pass ends. Deterministic (ties: lower robot index, then lower cell id): every robot that
+// runs it on the same plan gets the same subareas.
 
 #include <span>
 
@@ -14,9 +21,10 @@
 
 namespace dodge::plan {
 
-// Trims `partition` in place (subareas stay sorted ascending); returns how many (robot, cell)
-// memberships it dropped. Each subarea must be 4-connected and hold starts[k]; a cell shared
-// only through cut cells of every holder stays shared.
+// Trims `partition` in place (subareas stay sorted ascending); returns the overlap it removed:
+// how many surplus claims (holders beyond the first, summed over cells) are gone. Each subarea
+// must be 4-connected and hold starts[k]; a cell no move can free stays shared. Throws
+// std::invalid_argument for a cell off the grid or a starts/subareas count mismatch.
 int trimOverlaps(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition);
 
 }  // namespace dodge::plan
