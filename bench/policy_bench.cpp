@@ -1,8 +1,9 @@
 // The learned planner's cost: one decision of the policy at 101, 401 and 2402 nodes (10x10,
 // 20x20 and 49x49 cells plus the lazy node), with the last encoder block on the decoder's rows
 // only (rows=1, the default) and on every node (rows=0, the plain computation); forward alone
-// and forward + backward (training); and a whole 20x20 plan. Weights are freshly initialised:
-// the cost does not depend on their values.
+// and forward + backward (training); on 1 or 2 threads (PolicyNet::setThreads, same results);
+// and a whole 20x20 plan. Weights are freshly initialised: the cost does not depend on their
+// values.
 #include <benchmark/benchmark.h>
 
 #include "dodge/map/terrain.hpp"
@@ -40,6 +41,7 @@ void BM_Decision(benchmark::State& state) {
   dodge::policy::Observation<float> obs;
   dodge::policy::observe(env, env.currentRobot(), s.config.use_hg, obs);
   dodge::policy::PolicyNet<float> net(s.config);
+  net.setThreads(static_cast<int>(state.range(3)));
   dodge::policy::PolicyParams<float> grad;
   grad.resize(s.config);
   dodge::policy::RowVector<float> query = dodge::policy::RowVector<float>::Constant(s.config.d, 0.1F);
@@ -54,10 +56,11 @@ void BM_Decision(benchmark::State& state) {
   state.counters["decoder_rows"] = obs.used_rows;
 }
 BENCHMARK(BM_Decision)
-    ->ArgNames({"nodes", "rows", "train"})
-    ->Args({101, 1, 0})->Args({101, 0, 0})->Args({101, 1, 1})->Args({101, 0, 1})
-    ->Args({401, 1, 0})->Args({401, 0, 0})
-    ->Args({2402, 1, 0})->Args({2402, 0, 0})
+    ->ArgNames({"nodes", "rows", "train", "threads"})
+    ->Args({101, 1, 0, 1})->Args({101, 0, 0, 1})->Args({101, 1, 1, 1})->Args({101, 0, 1, 1})
+    ->Args({401, 1, 0, 1})->Args({401, 0, 0, 1})
+    ->Args({2402, 1, 0, 1})->Args({2402, 0, 0, 1})
+    ->Args({101, 1, 0, 2})->Args({401, 1, 0, 2})->Args({2402, 1, 0, 2})->Args({2402, 0, 0, 2})
     ->Unit(benchmark::kMillisecond);
 
 void BM_WholePlan20x20(benchmark::State& state) {
@@ -66,11 +69,16 @@ void BM_WholePlan20x20(benchmark::State& state) {
   for (auto _ : state) {
     dodge::policy::CoverageEnv env(s.terrain.grid, s.terrain.starts, {0, 1, 2, 3}, s.config.envConfig(false));
     dodge::policy::EpisodeRunner<float> runner(s.config);
+    runner.net().setThreads(static_cast<int>(state.range(1)));
     runner.play(s.params, env, dodge::policy::Decoding::kGreedy, nullptr, false);
     decisions = runner.decisions();
   }
   state.counters["decisions"] = decisions;
 }
-BENCHMARK(BM_WholePlan20x20)->ArgName("rows")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_WholePlan20x20)
+    ->ArgNames({"rows", "threads"})
+    ->Args({1, 1})->Args({0, 1})->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace

@@ -30,13 +30,15 @@ add_library(dodge_common
   src/policy/environment.cpp
   src/policy/episode.cpp
   src/policy/layers.cpp
+  src/policy/worker_pool.cpp
   src/policy/policy_file.cpp
   src/policy/policy_net.cpp
   src/policy/tensor_file.cpp
 )
 add_library(dodge::common ALIAS dodge_common)
 target_include_directories(dodge_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_common PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE yaml-cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(dodge_common PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)
 # Where defaultPolicyPath() looks when DODGE_POLICY is not set.
 target_compile_definitions(dodge_common PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 dodge_set_warnings(dodge_common)

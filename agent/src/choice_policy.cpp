@@ -25,7 +25,7 @@ policy::PolicyConfig withPlanning(policy::PolicyConfig config, const config::Pla
 }  // namespace
 
 PolicyChooser::PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded, const policy::CoverageEnv& env,
-                             int robot, const config::PlanningOptions& planning)
+                             int robot, const config::PlanningOptions& planning, int threads)
     : loaded_(std::move(loaded)),
       robot_(robot),
       config_(withPlanning(loaded_->config, planning)),
@@ -33,6 +33,7 @@ PolicyChooser::PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded,
       // Each robot samples from its own stream: the seed and its id, so a plan replays exactly.
       rng_(planning.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(env.id(robot) + 1))),
       net_(config_) {
+  net_.setThreads(threads);
   state_.reset(config_.d);
   fed_.resize(config_.featureDim());
   node_features_.resize(static_cast<std::size_t>(config_.featureDim()));

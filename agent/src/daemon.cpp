@@ -20,6 +20,7 @@ namespace dodge::agent {
 
 const char* const kAgentUsage =
     "usage: dodge-agent --mission FILE --id K [--domain D] [--out DIR] [--dds-profile FILE]\n"
+    "                   [--threads T]\n"
     "\n"
     "One robot's daemon: joins the fleet of the mission over DDS, plans its subarea with the\n"
     "others (the DODGE policy, rounds in id order), writes its route, drives it (simulated at\n"
@@ -33,6 +34,8 @@ const char* const kAgentUsage =
     "  --dds-profile FILE  Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else\n"
     "                      the loopback-only configs/dds/loopback.xml); configs/dds/lan.xml for a\n"
     "                      fleet on a real network\n"
+    "  --threads T         threads per policy decision (default 1); on a 49x49-cell map 2 threads\n"
+    "                      take a decision from ~60 to ~35 ms; the plan does not depend on it\n"
     "  --help              this text\n"
     "\n"
     "exit status: 0 done; 1 bad input or DDS failure; 2 bad command line; 3 not every robot of\n"
@@ -41,7 +44,8 @@ const char* const kAgentUsage =
     "the end.\n";
 
 std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv) {
-  const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile"}, {"--help"});
+  const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile", "--threads"},
+                  {"--help"});
   if (args.has("--help")) return std::nullopt;
   AgentOptions o;
   const auto mission = args.value("--mission");
@@ -51,6 +55,7 @@ std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv)
   o.id = static_cast<int>(args.integer("--id", 0, 19, -1));
   o.domain = static_cast<int>(args.integer("--domain", 0, 232, 0));
   o.out_dir = args.valueOr("--out", "out");
+  o.threads = static_cast<int>(args.integer("--threads", 1, 256, 1));
   if (const auto p = args.value("--dds-profile")) o.dds_profile = *p;
   return o;
 }
@@ -119,9 +124,9 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
   int my_index = 0;
   while (mission.robots[static_cast<std::size_t>(my_index)].id != options.id) ++my_index;
   Robot robot(mission, hash, options.id, incarnation,
-              std::make_unique<PolicyChooser>(loaded, start_env, my_index, mission.planning), node,
+              std::make_unique<PolicyChooser>(loaded, start_env, my_index, mission.planning, options.threads), node,
               [&](const policy::CoverageEnv& env, int index) -> std::unique_ptr<ChoicePolicy> {
-                return std::make_unique<PolicyChooser>(loaded, env, index, mission.planning);
+                return std::make_unique<PolicyChooser>(loaded, env, index, mission.planning, options.threads);
               });
   robot.setLogSink([&](std::string_view line) { log.line(line); });
 

@@ -1,8 +1,10 @@
 // dodge plan: partition, STC routes, metrics table, and the files a user asked for.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "dodge/io/plan_json.hpp"
@@ -20,6 +22,7 @@ std::string planHelp() {
   for (const auto& n : plan::plannerNames()) known += (known.empty() ? "" : "|") + n;
   return "usage: dodge plan [--map FILE | --terrain RxC:SEED --robots N] [--starts ...] [--planner " + known +
          "]\n"
+         "                  [--policy FILE] [--sample] [--threads T] [--keep-overlap]\n"
          "                  [--out plan.json] [--svg plan.svg] [--routes routes.csv]\n"
          "\n"
          "Partitions the free cells among the robots, builds each robot's Spanning Tree Coverage\n"
@@ -31,6 +34,8 @@ std::string planHelp() {
          "  --policy FILE         dodge: trained policy (default configs/policy/dodge.policy,\n"
          "                        or $DODGE_POLICY)\n"
          "  --sample              dodge: sample actions (seeded by --seed) instead of greedy\n"
+         "  --threads T           dodge: threads per decision (default: every core); the plan\n"
+         "                        does not depend on it\n"
          "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
          "                        (default: each is kept in one subarea where the others stay\n"
          "                        connected without it)\n"
@@ -55,15 +60,18 @@ void printMetricsTable(std::ostream& out, const std::string& planner, const plan
 
 int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
   const Args args("dodge plan", argv,
-                  {"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--policy", "--out", "--svg", "--routes"},
+                  {"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--policy", "--threads", "--out", "--svg",
+                   "--routes"},
                   {"--help", "--sample", "--keep-overlap"});
   if (args.has("--help")) {
     out << planHelp();
     return 0;
   }
   const Scenario s = loadScenario(args);
-  const auto planner =
-      plan::makePlanner(args.valueOr("--planner", "darp"), plan::PlannerSettings{args.valueOr("--policy", ""), args.has("--sample"), args.has("--keep-overlap")});
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const plan::PlannerSettings settings{args.valueOr("--policy", ""), args.has("--sample"), args.has("--keep-overlap"),
+                                       static_cast<int>(args.integer("--threads", 1, 1024, cores))};
+  const auto planner = plan::makePlanner(args.valueOr("--planner", "darp"), settings);
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -9,7 +9,9 @@ namespace dodge::plan {
 
 DodgePlanner::DodgePlanner(DodgeOptions options)
     : options_(std::move(options)),
-      policy_(policy::loadPolicy(options_.policy.empty() ? policy::defaultPolicyPath() : options_.policy)) {}
+      policy_(policy::loadPolicy(options_.policy.empty() ? policy::defaultPolicyPath() : options_.policy)) {
+  if (options_.threads < 1) throw UsageError("--threads: expected at least 1, found " + std::to_string(options_.threads));
+}
 
 Partition DodgePlanner::plan(const Problem& problem) const {
   // CoverageEnv's constructor runs validateProblem (the rest of the checks) on the grid.
@@ -23,6 +25,7 @@ Partition DodgePlanner::plan(const Problem& problem) const {
   std::iota(ids.begin(), ids.end(), 0);
   policy::CoverageEnv env(*problem.grid, problem.starts, ids, policy_.config.envConfig(false));
   policy::EpisodeRunner<float> runner(policy_.config);
+  runner.net().setThreads(options_.threads);
   Rng rng(problem.seed);
   runner.play(policy_.params, env, options_.sample ? policy::Decoding::kSample : policy::Decoding::kGreedy, &rng, false);
   Partition partition = env.partition();

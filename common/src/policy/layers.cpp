@@ -6,6 +6,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "dodge/policy/worker_pool.hpp"
+
 namespace dodge::policy {
 namespace {
 
@@ -13,10 +15,13 @@ namespace {
 // depth×cols scalars: on the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB), from malloc on
 // every call above it (e.g. Q K^T with 601 nodes). Tiling the product so that no tile passes the
 // limit keeps it allocation-free at the same speed (measured: N = 601, d = 64, float and double).
+// Each output tile sums its depth blocks in order, so a tile's result is the same whichever
+// thread of the PoolScope's pool computes it; small products stay on the calling thread.
 template <typename Dst, typename Lhs, typename Rhs>
 void product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
   using Scalar = typename std::decay_t<Dst>::Scalar;
   constexpr Index kTileScalars = EIGEN_STACK_ALLOCATION_LIMIT / sizeof(Scalar);
+  constexpr Index kParallelWork = Index{1} << 20;  // multiply-adds below which threads cost more than they save
   const Index rows = lhs.rows();
   const Index cols = rhs.cols();
   const Index depth = lhs.cols();
@@ -27,20 +32,29 @@ void product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
   }
   const Index kc = std::min<Index>(depth, 256);
   const Index tile = std::max<Index>(kTileScalars / kc, 8);
-  for (Index k0 = 0; k0 < depth; k0 += kc) {
-    const Index kk = std::min(kc, depth - k0);
-    for (Index i0 = 0; i0 < rows; i0 += tile) {
-      const Index mm = std::min(tile, rows - i0);
-      for (Index j0 = 0; j0 < cols; j0 += tile) {
-        const Index nn = std::min(tile, cols - j0);
-        auto block = dst.block(i0, j0, mm, nn);
-        if (accumulate || k0 > 0) {
-          block.noalias() += lhs.block(i0, k0, mm, kk) * rhs.block(k0, j0, kk, nn);
-        } else {
-          block.noalias() = lhs.block(i0, k0, mm, kk) * rhs.block(k0, j0, kk, nn);
-        }
+  const Index row_tiles = (rows + tile - 1) / tile;
+  const Index col_tiles = (cols + tile - 1) / tile;
+  auto one_tile = [&](int t) {
+    const Index i0 = (t / col_tiles) * tile;
+    const Index j0 = (t % col_tiles) * tile;
+    const Index mm = std::min(tile, rows - i0);
+    const Index nn = std::min(tile, cols - j0);
+    auto block = dst.block(i0, j0, mm, nn);
+    for (Index k0 = 0; k0 < depth; k0 += kc) {
+      const Index kk = std::min(kc, depth - k0);
+      if (accumulate || k0 > 0) {
+        block.noalias() += lhs.block(i0, k0, mm, kk) * rhs.block(k0, j0, kk, nn);
+      } else {
+        block.noalias() = lhs.block(i0, k0, mm, kk) * rhs.block(k0, j0, kk, nn);
       }
     }
+  };
+  const int tiles = static_cast<int>(row_tiles * col_tiles);
+  WorkerPool* pool = PoolScope::current();
+  if (pool != nullptr && rows * cols * depth >= kParallelWork) {
+    pool->run(tiles, one_tile);
+  } else {
+    for (int t = 0; t < tiles; ++t) one_tile(t);
   }
 }
 
@@ -73,11 +87,22 @@ void scatterAddRows(MatrixIn<T> src, RowList rows, MatrixOut<T> dst) {
 // Row i of u becomes softmax(scale * u_i), eq. (7); the row maximum is subtracted first.
 template <typename T>
 void softmaxRowsInPlace(Matrix<T>& u, T scale) {
-  for (Index i = 0; i < u.rows(); ++i) {
-    auto row = u.row(i).array();
-    const T top = row.maxCoeff();
-    row = ((row - top) * scale).exp();
-    row /= row.sum();
+  constexpr Index kChunk = 64;  // rows per task on the PoolScope's pool
+  auto chunk = [&](int c) {
+    const Index end = std::min<Index>(u.rows(), (c + 1) * kChunk);
+    for (Index i = c * kChunk; i < end; ++i) {
+      auto row = u.row(i).array();
+      const T top = row.maxCoeff();
+      row = ((row - top) * scale).exp();
+      row /= row.sum();
+    }
+  };
+  const int chunks = static_cast<int>((u.rows() + kChunk - 1) / kChunk);
+  WorkerPool* pool = PoolScope::current();
+  if (pool != nullptr && u.size() >= (Index{1} << 16)) {
+    pool->run(chunks, chunk);
+  } else {
+    for (int c = 0; c < chunks; ++c) chunk(c);
   }
 }
 

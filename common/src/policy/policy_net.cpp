@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace dodge::policy {
 
@@ -120,6 +122,12 @@ PolicyNet<T>::PolicyNet(const PolicyConfig& config) : config_(config) {
 }
 
 template <typename T>
+void PolicyNet<T>::setThreads(int threads) {
+  if (threads < 1) throw std::invalid_argument("PolicyNet: threads must be at least 1, found " + std::to_string(threads));
+  pool_ = threads == 1 ? nullptr : std::make_unique<WorkerPool>(threads);
+}
+
+template <typename T>
 void PolicyNet<T>::sizeFor(Index nodes, Index rows) {
   const Index d = config_.d;
   if (nodes != nodes_) {
@@ -155,6 +163,7 @@ void PolicyNet<T>::sizeFor(Index nodes, Index rows) {
 
 template <typename T>
 void PolicyNet<T>::forward(const PolicyParams<T>& p, const Observation<T>& obs, RowVectorIn<T> query) {
+  const PoolScope threads(pool_.get());
   const Index n = obs.features.rows();
   sizeFor(n, static_cast<Index>(obs.rows.size()));
   const std::size_t last = h_.size() - 1;
@@ -196,6 +205,7 @@ void PolicyNet<T>::forward(const PolicyParams<T>& p, const Observation<T>& obs, 
 template <typename T>
 void PolicyNet<T>::backward(const PolicyParams<T>& p, const Observation<T>& obs, RowVectorIn<T> query,
                             VectorIn<T> dlogits, PolicyParams<T>& grad, RowVectorOut<T> dquery) {
+  const PoolScope threads(pool_.get());
   const int k_count = static_cast<int>(obs.candidates.size());
   const T gamma = static_cast<T>(config_.gamma);
   rows_->dscores.setZero();

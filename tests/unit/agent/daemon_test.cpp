@@ -21,13 +21,16 @@ std::string usageError(const std::vector<std::string>& args) {
 }
 
 TEST(AgentArgs, ParsesEveryOption) {
-  const auto o = parseAgentArgs({"--mission", "m.yaml", "--id", "3", "--domain", "42", "--out", "o", "--dds-profile", "p.xml"});
+  const auto o = parseAgentArgs(
+      {"--mission", "m.yaml", "--id", "3", "--domain", "42", "--out", "o", "--dds-profile", "p.xml", "--threads", "2"});
   ASSERT_TRUE(o.has_value());
   EXPECT_EQ(o->mission, "m.yaml");
   EXPECT_EQ(o->id, 3);
   EXPECT_EQ(o->domain, 42);
   EXPECT_EQ(o->out_dir, "o");
   EXPECT_EQ(o->dds_profile, std::filesystem::path("p.xml"));
+  EXPECT_EQ(o->threads, 2);
+  EXPECT_EQ(parseAgentArgs({"--mission", "m.yaml", "--id", "3"})->threads, 1);
   EXPECT_FALSE(parseAgentArgs({"--help"}).has_value());
 }
 
@@ -37,6 +40,8 @@ TEST(AgentArgs, MistakesAreNamed) {
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "20"}), "dodge-agent: --id: expected an integer in [0, 19], found '20'");
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--domain", "233"}),
             "dodge-agent: --domain: expected an integer in [0, 232], found '233'");
+  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--threads", "0"}),
+            "dodge-agent: --threads: expected an integer in [1, 256], found '0'");
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--speed", "3"}),
             "dodge-agent: unknown option '--speed'\nhint: dodge-agent --help lists the options");
 }

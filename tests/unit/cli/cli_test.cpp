@@ -114,6 +114,22 @@ TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
   EXPECT_GT(overlapRate(kept.out, "dodge"), 0.0) << kept.out;
 }
 
+// Threads per decision change the speed, not the plan.
+TEST(Cli, DodgePlansTheSameOnAnyThreadCount) {
+  TempDir dir;
+  std::vector<nlohmann::json> subareas;
+  for (const char* threads : {"1", "2"}) {
+    const std::string out = dir.file(std::string("plan-") + threads + ".json");
+    const Result r = dodge({"plan", "--terrain", "20x20:2", "--robots", "6", "--planner", "dodge", "--threads", threads, "--out", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+    subareas.push_back(nlohmann::json::parse(slurp(out))["subareas"]);
+  }
+  EXPECT_EQ(subareas[0], subareas[1]);
+  const Result bad = dodge({"plan", "--terrain", "20x20:2", "--robots", "6", "--planner", "dodge", "--threads", "0"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, ExplicitStartsAreChecked) {
   const Result ok = dodge({"plan", "--terrain", "10x10:1", "--starts", "0,0;9,9", "--planner", "voronoi"});
   EXPECT_EQ(ok.status, 0) << ok.err;

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "dodge/map/map_io.hpp"
+#include "dodge/map/terrain.hpp"
 
 namespace dodge::policy {
 namespace {
@@ -119,12 +121,6 @@ TEST(EpisodeRunner, SameSeedSameEpisode) {
   EXPECT_EQ(runs[0], runs[1]);
 }
 
-}  // namespace
-}  // namespace dodge::policy
-
-namespace dodge::policy {
-namespace {
-
 // The exact saving (last block only on the decoder's rows) changes no decision and no gradient.
 TEST(EpisodeRunner, RowsOnlyLastBlockGivesTheSameEpisodeAndGradient) {
   PolicyConfig fast = tinyConfig(true);
@@ -151,6 +147,47 @@ TEST(EpisodeRunner, RowsOnlyLastBlockGivesTheSameEpisodeAndGradient) {
   EXPECT_EQ(chosen[0], chosen[1]);
   EXPECT_TRUE(grads[0].blocks[1].wq.isApprox(grads[1].blocks[1].wq, 1e-10));
   EXPECT_TRUE(grads[0].embed_w.isApprox(grads[1].embed_w, 1e-10));
+}
+
+// Threads split the products and softmax into tiles fixed by the shapes: the same episode and
+// the same gradient, bit for bit, with 1 or 3 threads. 12x12 cells (145 nodes) with the default
+// d = 64 make the attention products large enough to use the threads.
+TEST(EpisodeRunner, ThreadsGiveTheSameEpisodeAndGradientBitForBit) {
+  const PolicyConfig config;
+  const map::Terrain t = map::generateTerrain({12, 12, 2, 3});
+  Rng init(6);
+  PolicyParams<double> params;
+  params.initialize(config, init);
+  const std::vector<double> coef{0.5, -0.25, 1.0};
+  std::vector<std::vector<std::vector<int>>> chosen;
+  std::vector<PolicyParams<double>> grads(2);
+  std::vector<double> losses;
+  for (const int threads : {1, 3}) {
+    CoverageEnv env(t.grid, t.starts, {0, 1, 2}, config.envConfig(true));
+    EpisodeRunner<double> runner(config);
+    runner.net().setThreads(threads);
+    EXPECT_EQ(runner.net().threads(), threads);
+    Rng rng(8);
+    runner.play(params, env, Decoding::kSample, &rng, true);
+    auto& g = grads[chosen.size()];
+    g.resize(config);
+    losses.push_back(runner.gradient(params, coef, g));
+    chosen.push_back({env.chosen(0), env.chosen(1), env.chosen(2)});
+  }
+  EXPECT_EQ(chosen[0], chosen[1]);
+  EXPECT_EQ(losses[0], losses[1]);
+  std::vector<std::vector<double>> flat(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    grads[k].forEachTensor([&](const std::string&, const double* data, std::size_t n, const std::vector<int>&) {
+      flat[k].insert(flat[k].end(), data, data + n);
+    });
+  }
+  EXPECT_EQ(flat[0], flat[1]);
+}
+
+TEST(PolicyNet, RefusesFewerThanOneThread) {
+  PolicyNet<float> net{PolicyConfig{}};
+  EXPECT_THROW(net.setThreads(0), std::invalid_argument);
 }
 
 }  // namespace

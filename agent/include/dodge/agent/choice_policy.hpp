@@ -54,8 +54,9 @@ class PolicyChooser final : public ChoicePolicy {
   // is this robot's index in it.
   // `planning` (the mission's planning section) overrides the policy file's f and gamma of
   // eq. (10); with greedy off, actions are sampled, seeded by planning.seed and the robot's id.
+  // `threads` per decision (PolicyNet::setThreads): the choices are the same for any count.
   PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded, const policy::CoverageEnv& env, int robot,
-                const config::PlanningOptions& planning = {});
+                const config::PlanningOptions& planning = {}, int threads = 1);
 
   policy::EnvConfig envConfig() const override { return config_.envConfig(false); }
   int choose(const policy::CoverageEnv& env, int robot) override;

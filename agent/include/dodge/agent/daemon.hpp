@@ -28,6 +28,7 @@ struct AgentOptions {
   int domain = 0;
   std::optional<std::filesystem::path> dds_profile;
   std::filesystem::path out_dir = "out";
+  int threads = 1;  // per policy decision; more only helps a daemon alone on a multi-core computer
 };
 
 extern const char* const kAgentUsage;

@@ -19,6 +19,7 @@ struct DodgeOptions {
   std::filesystem::path policy;  // empty: policy::defaultPolicyPath()
   bool sample = false;           // draw actions from the policy (seeded) instead of greedy decoding
   bool keep_overlap = false;     // true: the policy's subareas as chosen; false: trimOverlaps after
+  int threads = 1;               // for each decision (policy::PolicyNet::setThreads); same plan for any count
 };
 
 class DodgePlanner final : public Planner {

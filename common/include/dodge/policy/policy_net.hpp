@@ -20,6 +20,7 @@
 #include "dodge/core/rng.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/layers.hpp"
+#include "dodge/policy/worker_pool.hpp"
 
 namespace dodge::policy {
 
@@ -107,6 +108,13 @@ class PolicyNet {
   explicit PolicyNet(const PolicyConfig& config);
   const PolicyConfig& config() const { return config_; }
 
+  // Threads for forward() and backward() (1, the default: the calling thread alone). The
+  // results are bit for bit the same for any count (worker_pool.hpp); on 2402 nodes 2 threads
+  // take a decision from ~60 ms to ~35, on 101 nodes they change nothing (products too small).
+  // Throws std::invalid_argument below 1.
+  void setThreads(int threads);
+  int threads() const { return pool_ ? pool_->threads() : 1; }
+
   // Logits and probabilities over obs's actions (candidates, then lazy), with `query` the
   // agent's LSTM cell state.
   void forward(const PolicyParams<T>& p, const Observation<T>& obs, RowVectorIn<T> query);
@@ -131,6 +139,7 @@ class PolicyNet {
   void sizeFor(Index nodes, Index rows);
 
   PolicyConfig config_;
+  std::unique_ptr<WorkerPool> pool_;  // none: one thread
   Index nodes_ = -1;
   std::vector<Matrix<T>> h_;  // h_[b] input of block b; h_[0] the embedding
   std::vector<EncoderBlockCache<T>> cache_;  // all blocks but the last (and the last, all rows)
