@@ -13,9 +13,13 @@
 namespace dodge::plan {
 namespace {
 
+// Subareas from cell lists in any order (a Partition's are sorted).
 Partition partitionOf(std::vector<std::vector<map::CellId>> cells) {
   Partition p;
-  for (auto& c : cells) p.subareas.push_back({std::move(c)});
+  for (auto& c : cells) {
+    std::sort(c.begin(), c.end());
+    p.subareas.push_back({std::move(c)});
+  }
   return p;
 }
 
@@ -127,8 +131,6 @@ TEST(TrimOverlaps, ACellEveryHolderNeedsStaysShared) {
       "#.#\n", "cross").grid;
   const std::vector<map::CellId> starts{g.id({1, 0}), g.id({0, 1})};
   Partition p = partitionOf({{g.id({1, 0}), g.id({1, 1}), g.id({1, 2})}, {g.id({0, 1}), g.id({1, 1}), g.id({2, 1})}});
-  std::sort(p.subareas[0].cells.begin(), p.subareas[0].cells.end());
-  std::sort(p.subareas[1].cells.begin(), p.subareas[1].cells.end());
   const Partition before = p;
   EXPECT_EQ(trimOverlaps(g, starts, p), 0);
   EXPECT_EQ(p.subareas[0].cells, before.subareas[0].cells);
