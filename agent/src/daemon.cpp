@@ -35,7 +35,7 @@ const char* const kAgentUsage =
     "                      the loopback-only configs/dds/loopback.xml); configs/dds/lan.xml for a\n"
     "                      fleet on a real network\n"
     "  --threads T         threads per policy decision (default 1); on a 49x49-cell map 2 threads\n"
-    "                      take a decision from ~60 to ~35 ms; the plan does not depend on it\n"
+    "                      take a decision from ~50 to ~28 ms; the plan does not depend on it\n"
     "  --help              this text\n"
     "\n"
     "exit status: 0 done; 1 bad input or DDS failure; 2 bad command line; 3 not every robot of\n"

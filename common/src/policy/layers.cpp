@@ -21,7 +21,9 @@ template <typename Dst, typename Lhs, typename Rhs>
 void product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
   using Scalar = typename std::decay_t<Dst>::Scalar;
   constexpr Index kTileScalars = EIGEN_STACK_ALLOCATION_LIMIT / sizeof(Scalar);
-  constexpr Index kParallelWork = Index{1} << 20;  // multiply-adds below which threads cost more than they save
+  // Multiply-adds below which threads cost more than they save: measured, 401 nodes (20x20) was
+  // slower on 2 threads with 2^20, and 2402 nodes gains as much with 2^24.
+  constexpr Index kParallelWork = Index{1} << 24;
   const Index rows = lhs.rows();
   const Index cols = rhs.cols();
   const Index depth = lhs.cols();
@@ -99,7 +101,7 @@ void softmaxRowsInPlace(Matrix<T>& u, T scale) {
   };
   const int chunks = static_cast<int>((u.rows() + kChunk - 1) / kChunk);
   WorkerPool* pool = PoolScope::current();
-  if (pool != nullptr && u.size() >= (Index{1} << 16)) {
+  if (pool != nullptr && u.size() >= (Index{1} << 20)) {
     pool->run(chunks, chunk);
   } else {
     for (int c = 0; c < chunks; ++c) chunk(c);

@@ -149,39 +149,42 @@ TEST(EpisodeRunner, RowsOnlyLastBlockGivesTheSameEpisodeAndGradient) {
   EXPECT_TRUE(grads[0].embed_w.isApprox(grads[1].embed_w, 1e-10));
 }
 
-// Threads split the products and softmax into tiles fixed by the shapes: the same episode and
-// the same gradient, bit for bit, with 1 or 3 threads. 12x12 cells (145 nodes) with the default
-// d = 64 make the attention products large enough to use the threads.
-TEST(EpisodeRunner, ThreadsGiveTheSameEpisodeAndGradientBitForBit) {
+// Threads split the products and softmax into tiles fixed by the shapes: the same probabilities
+// and the same gradient, bit for bit, with 1 or 3 threads. 23x23 cells (530 nodes) with the
+// default d = 64 make the attention products large enough to use the threads.
+TEST(PolicyNet, ThreadsGiveTheSameDecisionAndGradientBitForBit) {
   const PolicyConfig config;
-  const map::Terrain t = map::generateTerrain({12, 12, 2, 3});
+  const map::Terrain t = map::generateTerrain({23, 23, 2, 3});
   Rng init(6);
   PolicyParams<double> params;
   params.initialize(config, init);
-  const std::vector<double> coef{0.5, -0.25, 1.0};
-  std::vector<std::vector<std::vector<int>>> chosen;
-  std::vector<PolicyParams<double>> grads(2);
-  std::vector<double> losses;
-  for (const int threads : {1, 3}) {
-    CoverageEnv env(t.grid, t.starts, {0, 1, 2}, config.envConfig(true));
-    EpisodeRunner<double> runner(config);
-    runner.net().setThreads(threads);
-    EXPECT_EQ(runner.net().threads(), threads);
-    Rng rng(8);
-    runner.play(params, env, Decoding::kSample, &rng, true);
-    auto& g = grads[chosen.size()];
-    g.resize(config);
-    losses.push_back(runner.gradient(params, coef, g));
-    chosen.push_back({env.chosen(0), env.chosen(1), env.chosen(2)});
+  CoverageEnv env(t.grid, t.starts, {0, 1, 2}, config.envConfig(true));
+  std::vector<int> c;
+  for (int k = 0; k < 9; ++k) {  // a few rounds in, so occupancy is not trivial
+    env.candidates(env.currentRobot(), c);
+    env.step(c.empty() ? env.lazyNode() : c.back());
   }
-  EXPECT_EQ(chosen[0], chosen[1]);
-  EXPECT_EQ(losses[0], losses[1]);
-  std::vector<std::vector<double>> flat(2);
-  for (std::size_t k = 0; k < 2; ++k) {
-    grads[k].forEachTensor([&](const std::string&, const double* data, std::size_t n, const std::vector<int>&) {
-      flat[k].insert(flat[k].end(), data, data + n);
+  Observation<double> obs;
+  observe(env, env.currentRobot(), config.use_hg, obs);
+  const RowVector<double> query = RowVector<double>::Constant(config.d, 0.3);
+  std::vector<std::vector<double>> probs, flat;
+  for (const int threads : {1, 3}) {
+    PolicyNet<double> net(config);
+    net.setThreads(threads);
+    EXPECT_EQ(net.threads(), threads);
+    net.forward(params, obs, query);
+    probs.emplace_back(net.probs().data(), net.probs().data() + net.actions());
+    Vector<double> dlogits = Vector<double>::LinSpaced(net.actions(), -1.0, 1.0);
+    PolicyParams<double> grad;
+    grad.resize(config);
+    RowVector<double> dquery = RowVector<double>::Zero(config.d);
+    net.backward(params, obs, query, dlogits, grad, dquery);
+    flat.emplace_back(dquery.data(), dquery.data() + dquery.size());
+    grad.forEachTensor([&](const std::string&, const double* data, std::size_t n, const std::vector<int>&) {
+      flat.back().insert(flat.back().end(), data, data + n);
     });
   }
+  EXPECT_EQ(probs[0], probs[1]);
   EXPECT_EQ(flat[0], flat[1]);
 }
 

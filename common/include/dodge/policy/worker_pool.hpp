@@ -1,5 +1,5 @@
 #pragma once
-// Threads for one network evaluation on large maps. At 2402 nodes a decision is ~60 ms, almost
+// Threads for one network evaluation on large maps. At 2402 nodes a decision is ~50 ms, almost
 // all of it in the area encoder's matrix products and row softmax, which split into independent
 // tiles of output rows and columns. run(n, task) calls task(i) for every i in [0, n) on the pool's
 // threads and the caller's. The tiles are fixed by the shapes alone, never by the thread count,
