@@ -4,13 +4,16 @@
 # | overlap rate | runs with ratio <= 1.01 | plan s median | plan s worst |
 # usage: bench/plan-sweep.sh PLANNER ROBOTS SIZE FIRST_SEED LAST_SEED [DODGE_BINARY]
 # e.g.   bench/plan-sweep.sh darp 20 49x49 1 35
+# Extra `dodge plan` options come from DODGE_PLAN_ARGS, e.g. DODGE_PLAN_ARGS=--keep-overlap to
+# compare policies as trained (without the overlap trim).
 set -euo pipefail
 planner=$1 robots=$2 size=$3 first=$4 last=$5
 dodge=${6:-build/release/cli/dodge}
 rows=$(mktemp)
 trap 'rm -f "$rows"' EXIT
 for seed in $(seq "$first" "$last"); do
-  "$dodge" plan --terrain "$size:$seed" --robots "$robots" --planner "$planner" --seed "$seed" |
+  # shellcheck disable=SC2086  # DODGE_PLAN_ARGS is a list of options
+  "$dodge" plan --terrain "$size:$seed" --robots "$robots" --planner "$planner" --seed "$seed" ${DODGE_PLAN_ARGS:-} |
     awk -F'|' -v p="$planner" '$2 == " "p" " {gsub(/[ %]/, ""); print $4, $5, $6, $7, $8, $9, $10}'
 done >"$rows"
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
