@@ -18,7 +18,7 @@ class CutCells {
  public:
   explicit CutCells(const map::CellGraph& graph) : graph_(graph), local_(static_cast<std::size_t>(graph.size()), -1) {}
 
-  // cut()[k] says whether cells[k] is a cut cell.
+  // Afterwards cut(k) says whether cells[k] is a cut cell.
   void find(const std::vector<map::CellId>& cells, map::CellId start) {
     const std::size_t n = cells.size();
     for (std::size_t k = 0; k < n; ++k) local_[static_cast<std::size_t>(cells[k])] = static_cast<int>(k);
@@ -36,7 +36,6 @@ class CutCells {
  private:
   void walk(const std::vector<map::CellId>& cells, int root) {
     int time = 0;
-    int root_children = 0;
     stack_.clear();
     disc_[static_cast<std::size_t>(root)] = low_[static_cast<std::size_t>(root)] = time++;
     stack_.emplace_back(root, 0);
@@ -52,7 +51,6 @@ class CutCells {
         if (disc_[vv] < 0) {
           parent_[vv] = u;
           disc_[vv] = low_[vv] = time++;
-          if (u == root) ++root_children;
           stack_.emplace_back(v, 0);  // invalidates u and dir; they are not used again this pass
         } else if (v != parent_[uu]) {
           low_[uu] = std::min(low_[uu], disc_[vv]);
@@ -64,12 +62,15 @@ class CutCells {
       const int p = parent_[static_cast<std::size_t>(done)];
       if (p >= 0) low_[static_cast<std::size_t>(p)] = std::min(low_[static_cast<std::size_t>(p)], low_[static_cast<std::size_t>(done)]);
     }
-    // A reached cell other than the root is a cut when some child's subtree cannot climb above it.
+    // A reached cell other than the root is a cut when some child's subtree cannot climb above it;
+    // the root is one when it has two children or more.
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (disc_[k] >= 0) cut_[k] = 0;
     }
+    int root_children = 0;
     for (std::size_t k = 0; k < cells.size(); ++k) {
       const int p = parent_[k];
+      if (p == root) ++root_children;
       if (p < 0 || p == root) continue;
       if (low_[k] >= disc_[static_cast<std::size_t>(p)]) cut_[static_cast<std::size_t>(p)] = 1;
     }
@@ -144,11 +145,12 @@ class Trimmer {
             best_size = size;
             best_to = b;
             best_cell = c;
+            best_moved_ = moved_;
           }
         }
       }
       if (best_cell == map::kNoCell) continue;
-      handOver(a, best_to, best_cell);
+      handOver(a, best_to, best_cell, best_moved_);
       return true;
     }
     return false;
@@ -187,23 +189,23 @@ class Trimmer {
     }
   }
 
-  void handOver(std::size_t a, std::size_t b, map::CellId c) {
-    beyond(a, c, moved_);
+  // Moves c and `moved` (beyond(a, c)) from robot a to robot b.
+  void handOver(std::size_t a, std::size_t b, map::CellId c, const std::vector<map::CellId>& moved) {
     std::vector<map::CellId>& from = subareas_[a].cells;
     std::vector<map::CellId>& to = subareas_[b].cells;
     --holders_[static_cast<std::size_t>(c)];
     ++removed_;
-    merged_.clear();
-    std::set_union(to.begin(), to.end(), moved_.begin(), moved_.end(), std::back_inserter(merged_));
     // A moved cell b held already loses a holder; the others only change hands.
-    const std::size_t already = to.size() + moved_.size() - merged_.size();
-    for (const map::CellId x : moved_) {
-      if (std::binary_search(to.begin(), to.end(), x)) --holders_[static_cast<std::size_t>(x)];
+    for (const map::CellId x : moved) {
+      if (!std::binary_search(to.begin(), to.end(), x)) continue;
+      --holders_[static_cast<std::size_t>(x)];
+      ++removed_;
     }
-    removed_ += static_cast<int>(already);
+    merged_.clear();
+    std::set_union(to.begin(), to.end(), moved.begin(), moved.end(), std::back_inserter(merged_));
     to.swap(merged_);
     kept_.clear();
-    std::set_difference(from.begin(), from.end(), moved_.begin(), moved_.end(), std::back_inserter(kept_));
+    std::set_difference(from.begin(), from.end(), moved.begin(), moved.end(), std::back_inserter(kept_));
     kept_.erase(std::find(kept_.begin(), kept_.end(), c));
     from.swap(kept_);
   }
@@ -213,7 +215,7 @@ class Trimmer {
   std::vector<Subarea>& subareas_;
   std::vector<int> holders_;            // per cell
   std::vector<std::uint8_t> seen_;      // per cell, scratch for beyond(), 0 between calls
-  std::vector<map::CellId> queue_, moved_, merged_, kept_;
+  std::vector<map::CellId> queue_, moved_, best_moved_, merged_, kept_;
   CutCells cuts_;
   std::vector<std::size_t> order_;
   int removed_ = 0;

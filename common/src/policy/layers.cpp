@@ -17,6 +17,17 @@ namespace {
 // limit keeps it allocation-free at the same speed (measured: N = 601, d = 64, float and double).
 // Each output tile sums its depth blocks in order, so a tile's result is the same whichever
 // thread of the PoolScope's pool computes it; small products stay on the calling thread.
+// task(i) for i in [0, n): on the PoolScope's pool when the work is worth threads, else inline.
+template <typename Task>
+void runTasks(int n, bool worth_threads, Task& task) {
+  WorkerPool* pool = PoolScope::current();
+  if (pool != nullptr && worth_threads) {
+    pool->run(n, task);
+  } else {
+    for (int i = 0; i < n; ++i) task(i);
+  }
+}
+
 template <typename Dst, typename Lhs, typename Rhs>
 void product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
   using Scalar = typename std::decay_t<Dst>::Scalar;
@@ -51,13 +62,7 @@ void product(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
       }
     }
   };
-  const int tiles = static_cast<int>(row_tiles * col_tiles);
-  WorkerPool* pool = PoolScope::current();
-  if (pool != nullptr && rows * cols * depth >= kParallelWork) {
-    pool->run(tiles, one_tile);
-  } else {
-    for (int t = 0; t < tiles; ++t) one_tile(t);
-  }
+  runTasks(static_cast<int>(row_tiles * col_tiles), rows * cols * depth >= kParallelWork, one_tile);
 }
 
 // dst = lhs rhs
@@ -99,13 +104,7 @@ void softmaxRowsInPlace(Matrix<T>& u, T scale) {
       row /= row.sum();
     }
   };
-  const int chunks = static_cast<int>((u.rows() + kChunk - 1) / kChunk);
-  WorkerPool* pool = PoolScope::current();
-  if (pool != nullptr && u.size() >= (Index{1} << 20)) {
-    pool->run(chunks, chunk);
-  } else {
-    for (int c = 0; c < chunks; ++c) chunk(c);
-  }
+  runTasks(static_cast<int>((u.rows() + kChunk - 1) / kChunk), u.size() >= (Index{1} << 20), chunk);
 }
 
 // Scores, softmax and output once cache.q holds the query rows (eqs. 6-8).
