@@ -24,7 +24,9 @@ add_library(dodge_common
   src/plan/mfc_planner.cpp
   src/plan/awstc_planner.cpp
   src/plan/dodge_planner.cpp
+  src/plan/cut_cells.cpp
   src/plan/overlap_trim.cpp
+  src/plan/balance.cpp
   src/io/plan_json.cpp
   src/io/plan_svg.cpp
   src/policy/environment.cpp

@@ -5,7 +5,7 @@
 #include <type_traits>
 #include <variant>
 
-#include "dodge/plan/overlap_trim.hpp"
+#include "dodge/plan/balance.hpp"
 
 namespace dodge::agent {
 
@@ -366,11 +366,12 @@ void Robot::stamp(Clock::time_point now) {
   if (protocol_.state() != ProtocolState::planned) return;
   if (recorded_any_ && protocol_.epoch() < recorded_epoch_) return;
   // This epoch's planning has ended on the replica: every robot records every participant's plan,
-  // trimmed of double claims the same way on every robot (the replicas are equal).
+  // trimmed of double claims and balanced the same way on every robot (the replicas are equal).
   const EpochProblem& problem = protocol_.problem();
   const policy::CoverageEnv& replica = protocol_.replica();
   plan::Partition partition = replica.partition();
-  if (!mission_->planning.keep_overlap) plan::trimOverlaps(replica.grid(), problem.starts, partition);
+  plan::runPostPass(replica.grid(), problem.starts, partition,
+                    plan::PostPass{!mission_->planning.keep_overlap, mission_->planning.balance});
   std::vector<std::vector<map::CellId>> subareas;
   for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
   ledger_.recordPlan(problem, subareas);

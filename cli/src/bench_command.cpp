@@ -27,7 +27,7 @@ namespace {
 std::string benchHelp() {
   return "usage: dodge bench table1|extension|ablation [--runs N] [--planners LIST] [--threads T] [--out DIR]\n"
          "                  [--first-seed S] [--size RxC] [--robots LIST] [--policy FILE] [--variants LIST]\n"
-         "                  [--keep-overlap]\n"
+         "                  [--keep-overlap] [--no-balance]\n"
          "\n"
          "Reproduces the paper's experiments on seeded outdoor terrains (10% obstacles, random\n"
          "starts), the same terrains for every planner:\n"
@@ -35,7 +35,7 @@ std::string benchHelp() {
          "  extension  Fig. 4: 40x40 cells, 12, 16, 20 robots, 20 runs\n"
          "  ablation   Fig. 3: 20x20 cells, 4 robots, 20 runs, the trained variants full, apf,\n"
          "             hg, none (configs/policy/ablation/VARIANT.policy), compared as trained:\n"
-         "             their overlaps are not trimmed\n"
+         "             their subareas are neither trimmed nor balanced\n"
          "Prints a Markdown table and writes into DIR: report.md, runs.csv (one row per run),\n"
          "summary.csv, ratio.svg, overlap.svg, plan-time.svg and example-PLANNER.svg; for the\n"
          "ablation also team-reward.svg and, when each policy has its learning curve beside it\n"
@@ -53,6 +53,7 @@ std::string benchHelp() {
          "  --policy FILE         dodge's policy (default configs/policy/dodge.policy or $DODGE_POLICY)\n"
          "  --variants LIST       ablation: LABEL=FILE,... policies to compare instead of the defaults\n"
          "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
+         "  --no-balance          dodge: leave the subareas as large as the policy made them\n"
          "  --help                this text\n";
 }
 
@@ -139,7 +140,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const std::string name = argv[0];
   const Args args("dodge bench " + name, std::vector<std::string>(argv.begin() + 1, argv.end()),
                   {"--runs", "--planners", "--threads", "--out", "--first-seed", "--size", "--robots", "--policy", "--variants"},
-                  {"--help", "--keep-overlap"});
+                  {"--help", "--keep-overlap", "--no-balance"});
   if (args.has("--help")) {
     out << benchHelp();
     return 0;
@@ -174,7 +175,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
         if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
           throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
         }
-        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1), true});
+        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1), true, false});
       }
     }
     for (const bench::Entry& e : spec.entries) {
@@ -197,6 +198,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
       if (e.planner != "dodge") continue;
       e.policy = args.valueOr("--policy", "");
       e.keep_overlap = args.has("--keep-overlap");
+      e.balance = !args.has("--no-balance");
     }
   }
   const std::filesystem::path dir = args.valueOr("--out", "out/bench/" + name);

@@ -23,6 +23,7 @@ std::string planHelp() {
   return "usage: dodge plan [--map FILE | --terrain RxC:SEED --robots N] [--starts ...] [--planner " + known +
          "]\n"
          "                  [--policy FILE] [--sample] [--threads T] [--keep-overlap]\n"
+         "                  [--no-balance]\n"
          "                  [--out plan.json] [--svg plan.svg] [--routes routes.csv]\n"
          "\n"
          "Partitions the free cells among the robots, builds each robot's Spanning Tree Coverage\n"
@@ -39,6 +40,9 @@ std::string planHelp() {
          "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
          "                        (default: each is kept in one subarea where the others stay\n"
          "                        connected without it)\n"
+         "  --no-balance          dodge: leave the subareas as large as the policy made them\n"
+         "                        (default: border cells move from larger to smaller\n"
+         "                        neighbouring subareas until the sizes are even)\n"
          "  --out FILE            plan as JSON: metrics, subareas, routes\n"
          "  --svg FILE            picture of obstacles, subareas, starts and routes\n"
          "  --routes FILE         route waypoints in world coordinates as CSV\n"
@@ -62,7 +66,7 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   const Args args("dodge plan", argv,
                   {"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--policy", "--threads", "--out", "--svg",
                    "--routes"},
-                  {"--help", "--sample", "--keep-overlap"});
+                  {"--help", "--sample", "--keep-overlap", "--no-balance"});
   if (args.has("--help")) {
     out << planHelp();
     return 0;
@@ -70,7 +74,7 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   const Scenario s = loadScenario(args);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const plan::PlannerSettings settings{args.valueOr("--policy", ""), args.has("--sample"), args.has("--keep-overlap"),
-                                       static_cast<int>(args.integer("--threads", 1, 1024, cores))};
+                                       !args.has("--no-balance"), static_cast<int>(args.integer("--threads", 1, 1024, cores))};
   const auto planner = plan::makePlanner(args.valueOr("--planner", "darp"), settings);
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
 

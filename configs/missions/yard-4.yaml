@@ -37,6 +37,8 @@ planning:
   seed: 1             # a non-negative integer
   keep_overlap: false # false: a cell claimed twice is kept in one subarea where the others
                       # stay connected without it; true: subareas as the policy chose them
+  balance: true       # true: border cells move from larger to smaller neighbouring subareas
+                      # until the sizes are even; false: the sizes the policy chose
 
 timing:
   heartbeat_period_ms: 100   # an integer in 10..10000

@@ -57,7 +57,7 @@ SuiteSpec defaultSpec(const std::string& name) {
   if (name == "ablation") {
     const std::filesystem::path dir = policy::defaultPolicyPath().parent_path() / "ablation";
     std::vector<Entry> variants;
-    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string(), true});
+    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string(), true, false});
     return SuiteSpec{name, 20, 20, {4}, 20, 1, variants, 1, true};
   }
   throw UsageError("bench: expected table1, extension or ablation, found '" + name + "'");
@@ -101,7 +101,7 @@ SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
         const Job& job = jobs[order[i]];
         const Entry& entry = spec.entries[static_cast<std::size_t>(job.entry)];
         auto& planner = planners[job.entry];
-        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false, entry.keep_overlap});
+        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false, entry.keep_overlap, entry.balance});
         const int robots = spec.robots[job.team];
         const std::uint64_t seed = spec.first_seed + static_cast<std::uint64_t>(job.run);
         const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, seed, robots});
@@ -231,7 +231,8 @@ std::string markdownReport(const SuiteResult& result, const std::vector<Summary>
   // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
   const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
   if (dodge != spec.entries.end()) {
-    md << (dodge->keep_overlap ? " DODGE subareas as the policy chose them." : " DODGE cells claimed twice trimmed (plan::trimOverlaps).");
+    md << (dodge->keep_overlap ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
+       << (dodge->balance ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
   }
   md << "\n\n";
   if (spec.team_reward) {

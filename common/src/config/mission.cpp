@@ -43,7 +43,7 @@ constexpr std::array<KeySpec, 7> kMissionKeys{{
     {"map", "a map with exactly one of file, terrain"},
     {"robots", "a list of robots, each {id, start}"},
     {"policy", "a policy file name"},
-    {"planning", "a map with keys lookahead, gamma, greedy, seed, keep_overlap"},
+    {"planning", "a map with keys lookahead, gamma, greedy, seed, keep_overlap, balance"},
     {"timing", "a map with keys heartbeat_period_ms, dead_after_ms, start_timeout_s"},
     {"execution", "a map with keys speed_cells_per_s"},
     {"replan", "a map with keys participants"},
@@ -65,12 +65,13 @@ constexpr std::array<KeySpec, 2> kStartKeys{{
     {"cell", "a list of 2 integers [row, col]"},
     {"pose", "a list of 2 numbers [x, y] (world metres)"},
 }};
-constexpr std::array<KeySpec, 5> kPlanningKeys{{
+constexpr std::array<KeySpec, 6> kPlanningKeys{{
     {"lookahead", "an integer in 0..10"},
     {"gamma", "a number in [0, 1]"},
     {"greedy", "true or false"},
     {"seed", "a non-negative integer"},
     {"keep_overlap", "true or false"},
+    {"balance", "true or false"},
 }};
 constexpr std::array<KeySpec, 3> kTimingKeys{{
     {"heartbeat_period_ms", "an integer in 10..10000 (milliseconds)"},
@@ -235,6 +236,7 @@ PlanningOptions readPlanning(const YamlMap& top) {
   if (section.has("greedy")) planning.greedy = section.boolean("greedy");
   if (section.has("seed")) planning.seed = section.unsignedInteger("seed");
   if (section.has("keep_overlap")) planning.keep_overlap = section.boolean("keep_overlap");
+  if (section.has("balance")) planning.balance = section.boolean("balance");
   return planning;
 }
 
@@ -420,6 +422,7 @@ std::uint64_t missionHash(const Mission& mission) {
   h.u64(mission.planning.greedy ? 1 : 0);
   h.u64(mission.planning.seed);
   h.u64(mission.planning.keep_overlap ? 1 : 0);
+  h.u64(mission.planning.balance ? 1 : 0);
   h.text("timing");
   h.i64(mission.timing.heartbeat_period_ms);
   h.i64(mission.timing.dead_after_ms);
@@ -474,7 +477,8 @@ std::string formatMission(const Mission& mission) {
   out << "policy: " << quoted(fs::absolute(mission.policy).lexically_normal().generic_string()) << "\n";
   out << "planning: {lookahead: " << mission.planning.lookahead << ", gamma: " << exactNumber(mission.planning.gamma)
       << ", greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed
-      << ", keep_overlap: " << (mission.planning.keep_overlap ? "true" : "false") << "}\n";
+      << ", keep_overlap: " << (mission.planning.keep_overlap ? "true" : "false")
+      << ", balance: " << (mission.planning.balance ? "true" : "false") << "}\n";
   out << "timing: {heartbeat_period_ms: " << mission.timing.heartbeat_period_ms
       << ", dead_after_ms: " << mission.timing.dead_after_ms << ", start_timeout_s: " << mission.timing.start_timeout_s
       << "}\n";

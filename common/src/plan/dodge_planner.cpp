@@ -3,7 +3,7 @@
 #include <numeric>
 
 #include "dodge/core/error.hpp"
-#include "dodge/plan/overlap_trim.hpp"
+#include "dodge/plan/balance.hpp"
 
 namespace dodge::plan {
 
@@ -29,7 +29,7 @@ Partition DodgePlanner::plan(const Problem& problem) const {
   Rng rng(problem.seed);
   runner.play(policy_.params, env, options_.sample ? policy::Decoding::kSample : policy::Decoding::kGreedy, &rng, false);
   Partition partition = env.partition();
-  if (!options_.keep_overlap) trimOverlaps(*problem.grid, problem.starts, partition);
+  runPostPass(*problem.grid, problem.starts, partition, PostPass{!options_.keep_overlap, options_.balance});
   return partition;
 }
 

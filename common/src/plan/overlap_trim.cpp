@@ -7,88 +7,17 @@
 #include <utility>
 
 #include "dodge/map/cell_graph.hpp"
+#include "cut_cells.hpp"
 
 namespace dodge::plan {
 namespace {
 
-// Cut cells (articulation points) of the 4-connected subgraph induced by one subarea, by
-// Tarjan's low-link DFS from the robot's start, iterative so large subareas cannot overflow the
-// stack. Cells the DFS does not reach are reported as cuts: they are never dropped.
-class CutCells {
- public:
-  explicit CutCells(const map::CellGraph& graph) : graph_(graph), local_(static_cast<std::size_t>(graph.size()), -1) {}
-
-  // Afterwards cut(k) says whether cells[k] is a cut cell.
-  void find(const std::vector<map::CellId>& cells, map::CellId start) {
-    const std::size_t n = cells.size();
-    for (std::size_t k = 0; k < n; ++k) local_[static_cast<std::size_t>(cells[k])] = static_cast<int>(k);
-    disc_.assign(n, -1);
-    low_.assign(n, 0);
-    parent_.assign(n, -1);
-    cut_.assign(n, 1);
-    const int root = local_[static_cast<std::size_t>(start)];
-    if (root >= 0) walk(cells, root);
-    for (const map::CellId c : cells) local_[static_cast<std::size_t>(c)] = -1;
-  }
-
-  bool cut(std::size_t k) const { return cut_[k] != 0; }
-
- private:
-  void walk(const std::vector<map::CellId>& cells, int root) {
-    int time = 0;
-    stack_.clear();
-    disc_[static_cast<std::size_t>(root)] = low_[static_cast<std::size_t>(root)] = time++;
-    stack_.emplace_back(root, 0);
-    while (!stack_.empty()) {
-      auto& [u, dir] = stack_.back();
-      const auto uu = static_cast<std::size_t>(u);
-      if (dir < 4) {
-        const map::CellId nb = graph_.neighbours(cells[uu])[static_cast<std::size_t>(dir++)];
-        if (nb == map::kNoCell) continue;
-        const int v = local_[static_cast<std::size_t>(nb)];
-        if (v < 0) continue;
-        const auto vv = static_cast<std::size_t>(v);
-        if (disc_[vv] < 0) {
-          parent_[vv] = u;
-          disc_[vv] = low_[vv] = time++;
-          stack_.emplace_back(v, 0);  // invalidates u and dir; they are not used again this pass
-        } else if (v != parent_[uu]) {
-          low_[uu] = std::min(low_[uu], disc_[vv]);
-        }
-        continue;
-      }
-      const int done = u;
-      stack_.pop_back();
-      const int p = parent_[static_cast<std::size_t>(done)];
-      if (p >= 0) low_[static_cast<std::size_t>(p)] = std::min(low_[static_cast<std::size_t>(p)], low_[static_cast<std::size_t>(done)]);
-    }
-    // A reached cell other than the root is a cut when some child's subtree cannot climb above it;
-    // the root is one when it has two children or more.
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (disc_[k] >= 0) cut_[k] = 0;
-    }
-    int root_children = 0;
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      const int p = parent_[k];
-      if (p == root) ++root_children;
-      if (p < 0 || p == root) continue;
-      if (low_[k] >= disc_[static_cast<std::size_t>(p)]) cut_[static_cast<std::size_t>(p)] = 1;
-    }
-    cut_[static_cast<std::size_t>(root)] = root_children > 1 ? 1 : 0;
-  }
-
-  const map::CellGraph& graph_;
-  std::vector<int> local_;  // grid cell -> index in the subarea, -1 outside
-  std::vector<int> disc_, low_, parent_;
-  std::vector<std::uint8_t> cut_;
-  std::vector<std::pair<int, int>> stack_;  // (cell index, next neighbour direction)
-};
-
 // The trim's state: the subareas, who holds each cell, and scratch for the searches.
 class Trimmer {
  public:
-  Trimmer(const map::CellGrid& grid, std::span<const map::CellId> starts, std::vector<Subarea>& subareas)
-      : graph_(grid),
+  Trimmer(const map::CellGrid& grid, std::span<const map::CellId> starts, std::vector<Subarea>& subareas, HandOver hand_over)
+      : hand_over_(hand_over),
+        graph_(grid),
         starts_(starts),
         subareas_(subareas),
         holders_(static_cast<std::size_t>(grid.size()), 0),
@@ -123,11 +52,13 @@ class Trimmer {
 
   // A shared cell c that robot a needs to stay connected: a gives c and everything beyond it (the
   // part of its subarea cut off from its start without c) to another holder b of c, which stays
-  // connected through c. Only when b ends up no larger than the largest subarea, so the longest
-  // route does not grow; the largest a first, then the smallest resulting b. False when none.
+  // connected through c. With kKeepLongest only when b ends up no larger than the largest
+  // subarea, so the longest route does not grow; the largest a first, then the smallest
+  // resulting b. False when none.
   bool handOverOne() {
     sortBySize();
-    const std::size_t limit = subareas_[order_.front()].cells.size();  // the longest route's cells
+    const std::size_t limit = hand_over_ == HandOver::kAny ? static_cast<std::size_t>(-2)
+                                                            : subareas_[order_.front()].cells.size();  // the longest route's cells
     for (const std::size_t a : order_) {
       const std::vector<map::CellId>& cells = subareas_[a].cells;
       std::size_t best_size = limit + 1;
@@ -210,25 +141,27 @@ class Trimmer {
     from.swap(kept_);
   }
 
+  HandOver hand_over_;
   map::CellGraph graph_;
   std::span<const map::CellId> starts_;
   std::vector<Subarea>& subareas_;
   std::vector<int> holders_;            // per cell
   std::vector<std::uint8_t> seen_;      // per cell, scratch for beyond(), 0 between calls
   std::vector<map::CellId> queue_, moved_, best_moved_, merged_, kept_;
-  CutCells cuts_;
+  detail::CutCells cuts_;
   std::vector<std::size_t> order_;
   int removed_ = 0;
 };
 
 }  // namespace
 
-int trimOverlaps(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
+int trimOverlaps(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition,
+                 HandOver hand_over) {
   if (starts.size() != partition.subareas.size()) {
     throw std::invalid_argument("trimOverlaps: " + std::to_string(starts.size()) + " starts for " +
                                 std::to_string(partition.subareas.size()) + " subareas");
   }
-  Trimmer trimmer(grid, starts, partition.subareas);
+  Trimmer trimmer(grid, starts, partition.subareas, hand_over);
   // Each step lowers the count of surplus holders by at least one, so this ends.
   while (trimmer.dropOne() || trimmer.handOverOne()) {
   }

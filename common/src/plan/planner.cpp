@@ -27,7 +27,7 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, const PlannerSetting
   if (name == "darp") return std::make_unique<DarpPlanner>();
   if (name == "mfc") return std::make_unique<MfcPlanner>();
   if (name == "awstc") return std::make_unique<AwstcPlanner>();
-  if (name == "dodge") return std::make_unique<DodgePlanner>(DodgeOptions{settings.policy, settings.sample, settings.keep_overlap, settings.threads});
+  if (name == "dodge") return std::make_unique<DodgePlanner>(DodgeOptions{settings.policy, settings.sample, settings.keep_overlap, settings.balance, settings.threads});
   std::string known;
   for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
   throw UsageError("--planner: expected one of " + known + ", found '" + std::string(name) + "'");

@@ -11,7 +11,7 @@
 #include "dodge/agent/executor.hpp"
 #include "dodge/agent/memory_transport.hpp"
 #include "dodge/config/mission.hpp"
-#include "dodge/plan/overlap_trim.hpp"
+#include "dodge/plan/balance.hpp"
 
 namespace dodge::agent {
 namespace {
@@ -73,12 +73,20 @@ struct Fleet {
   Clock::time_point now{};
 };
 
-// Both ways of handling cells claimed twice: trimmed (the default) and kept.
-class RobotPlans : public testing::TestWithParam<bool> {};
+// The post-passes after the last round: trimmed and balanced (the default), trimmed only, and
+// neither (the subareas as chosen).
+struct PostPassCase {
+  const char* name;
+  bool keep_overlap;
+  bool balance;
+};
+void PrintTo(const PostPassCase& c, std::ostream* os) { *os << c.name; }
+class RobotPlans : public testing::TestWithParam<PostPassCase> {};
 
 TEST_P(RobotPlans, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
   config::Mission mission = quickMission();
-  mission.planning.keep_overlap = GetParam();
+  mission.planning.keep_overlap = GetParam().keep_overlap;
+  mission.planning.balance = GetParam().balance;
   Fleet f(mission);
   f.run(20000);
   std::set<std::pair<int, int>> driven;
@@ -88,11 +96,12 @@ TEST_P(RobotPlans, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
     ASSERT_EQ(r->phase(), RobotPhase::finished) << "robot " << r->protocol().myId();
     const Executor& ex = *r->executor();
     const auto id = static_cast<std::uint32_t>(r->protocol().myId());
-    // The plan is the robot's cells of the replica, trimmed of double claims unless the mission
-    // keeps them; its digest is the replica's.
+    // The plan is the robot's cells of the replica after the mission's post-passes; its digest
+    // is the replica's.
     const policy::CoverageEnv& replica = r->protocol().replica();
     plan::Partition expected = replica.partition();
-    if (!GetParam()) plan::trimOverlaps(replica.grid(), r->protocol().problem().starts, expected);
+    plan::runPostPass(replica.grid(), r->protocol().problem().starts, expected,
+                      plan::PostPass{!GetParam().keep_overlap, GetParam().balance});
     EXPECT_EQ(ex.plan().subarea_cells, expected.subareas[static_cast<std::size_t>(r->protocol().myIndex())].cells);
     planned_cells += ex.plan().subarea_cells.size();
     claimed_cells += replica.chosen(r->protocol().myIndex()).size();
@@ -119,15 +128,17 @@ TEST_P(RobotPlans, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
   }
   EXPECT_EQ(driven.size(), static_cast<std::size_t>(4 * f.mission.grid.freeCount()));
   // The first-candidate chooser claims cells twice on this mission: trimming drops some.
-  if (GetParam()) {
+  if (GetParam().keep_overlap) {
     EXPECT_EQ(planned_cells, claimed_cells);
   } else {
     EXPECT_LT(planned_cells, claimed_cells);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Overlap, RobotPlans, testing::Bool(),
-                         [](const testing::TestParamInfo<bool>& p) { return p.param ? "Kept" : "Trimmed"; });
+INSTANTIATE_TEST_SUITE_P(PostPass, RobotPlans,
+                         testing::Values(PostPassCase{"TrimmedAndBalanced", false, true}, PostPassCase{"Trimmed", false, false},
+                                         PostPassCase{"AsChosen", true, false}),
+                         [](const testing::TestParamInfo<PostPassCase>& p) { return p.param.name; });
 
 TEST(Robot, ItWaitsForPeersStillDrivingAndNotForSilentOnes) {
   Fleet f(quickMission(20));

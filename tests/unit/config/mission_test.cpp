@@ -146,6 +146,7 @@ TEST(MissionTest, LeftOutKeysTakeTheirDefaults) {
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);
   EXPECT_FALSE(mission.planning.keep_overlap);
+  EXPECT_TRUE(mission.planning.balance);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 100);
   EXPECT_EQ(mission.timing.dead_after_ms, 1000);
   EXPECT_EQ(mission.timing.start_timeout_s, 30);
@@ -166,7 +167,8 @@ TEST(MissionTest, EmptySectionsAndAnEmptyPolicyTakeTheDefaults) {
 TEST(MissionTest, ReadsEveryOption) {
   const Mission mission =
       parse(withRest("policy: /opt/dodge/fleet.policy\n"
-                     "planning: {lookahead: 0, gamma: 1, greedy: FALSE, seed: 18446744073709551615, keep_overlap: true}\n"
+                     "planning: {lookahead: 0, gamma: 1, greedy: FALSE, seed: 18446744073709551615, keep_overlap: true,\n"
+                     "           balance: false}\n"
                      "timing: {heartbeat_period_ms: 250, dead_after_ms: 501, start_timeout_s: 3600}\n"
                      "execution: {speed_cells_per_s: 2.5}\n"
                      "replan: {participants: all}\n"));
@@ -176,6 +178,7 @@ TEST(MissionTest, ReadsEveryOption) {
   EXPECT_FALSE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 18446744073709551615ULL);
   EXPECT_TRUE(mission.planning.keep_overlap);
+  EXPECT_FALSE(mission.planning.balance);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 250);
   EXPECT_EQ(mission.timing.dead_after_ms, 501);
   EXPECT_EQ(mission.timing.start_timeout_s, 3600);
@@ -507,9 +510,11 @@ TEST(MissionOptionsErrorTest, GreedyIsTrueOrFalse) {
             "mission.yaml:9:11: planning.greedy: expected true or false, found 'yes'");
 }
 
-TEST(MissionOptionsErrorTest, KeepOverlapIsTrueOrFalse) {
+TEST(MissionOptionsErrorTest, KeepOverlapAndBalanceAreTrueOrFalse) {
   EXPECT_EQ(missionError(withRest("planning:\n  keep_overlap: 1\n")),
             "mission.yaml:9:17: planning.keep_overlap: expected true or false, found '1'");
+  EXPECT_EQ(missionError(withRest("planning:\n  balance: even\n")),
+            "mission.yaml:9:12: planning.balance: expected true or false, found 'even'");
 }
 
 TEST(MissionOptionsErrorTest, SeedIsANonNegativeInteger) {
@@ -603,6 +608,7 @@ class MissionHashTest : public ::testing::Test {
       "  greedy: true\n"
       "  seed: 1\n"
       "  keep_overlap: false\n"
+      "  balance: true\n"
       "timing:\n"
       "  heartbeat_period_ms: 100\n"
       "  dead_after_ms: 1000\n"
@@ -657,6 +663,7 @@ TEST_F(MissionHashTest, EachThingRobotsAgreeOnChangesIt) {
       {"greedy: true", "greedy: false"},
       {"seed: 1", "seed: 2"},
       {"keep_overlap: false", "keep_overlap: true"},
+      {"balance: true", "balance: false"},
       {"heartbeat_period_ms: 100", "heartbeat_period_ms: 110"},
       {"dead_after_ms: 1000", "dead_after_ms: 1001"},
       {"start_timeout_s: 30", "start_timeout_s: 31"},

@@ -44,8 +44,8 @@ TEST(DodgePlanner, CoversEverythingWithConnectedSubareasHoldingStarts) {
 // keep_overlap gives the policy's subareas as chosen. Both cover everything.
 TEST(DodgePlanner, TrimsDoubleClaimsUnlessAskedToKeepThem) {
   const auto path = untrainedPolicy();
-  const DodgePlanner trimmed(DodgeOptions{path, false});
-  const DodgePlanner kept(DodgeOptions{path, false, true});
+  const DodgePlanner trimmed(DodgeOptions{path, false, false, false});
+  const DodgePlanner kept(DodgeOptions{path, false, true, false});
   int kept_overlap = 0;
   int trimmed_overlap = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -65,6 +65,34 @@ TEST(DodgePlanner, TrimsDoubleClaimsUnlessAskedToKeepThem) {
     trimmed_overlap += mb.overlap_cells;
   }
   EXPECT_LT(trimmed_overlap, kept_overlap);  // untrained weights claim cells twice
+  std::filesystem::remove(path);
+}
+
+// By default the subareas are balanced after the trim: the longest route is never longer than
+// the trimmed plan's, and the untrained policy's uneven subareas get shorter longest routes.
+TEST(DodgePlanner, BalancesTheSubareasUnlessAskedNotTo) {
+  const auto path = untrainedPolicy();
+  const DodgePlanner balanced(DodgeOptions{path, false});
+  const DodgePlanner trimmed(DodgeOptions{path, false, false, false});
+  int balanced_max = 0;
+  int trimmed_max = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const map::Terrain t = map::generateTerrain({8, 9, seed, 3});
+    const Problem problem{&t.grid, t.starts, seed};
+    const Partition a = balanced.plan(problem);
+    const Metrics ma = computeMetrics(t.grid, a);
+    const Metrics mb = computeMetrics(t.grid, trimmed.plan(problem));
+    EXPECT_TRUE(ma.full_coverage) << "seed " << seed;
+    EXPECT_LE(ma.max, mb.max) << "seed " << seed;
+    const map::CellGraph graph(t.grid);
+    for (std::size_t k = 0; k < a.subareas.size(); ++k) {
+      EXPECT_TRUE(graph.isConnected(a.subareas[k].cells)) << "seed " << seed << " robot " << k;
+      EXPECT_TRUE(std::binary_search(a.subareas[k].cells.begin(), a.subareas[k].cells.end(), t.starts[k]));
+    }
+    balanced_max += ma.max;
+    trimmed_max += mb.max;
+  }
+  EXPECT_LT(balanced_max, trimmed_max);
   std::filesystem::remove(path);
 }
 

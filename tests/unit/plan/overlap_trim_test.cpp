@@ -9,45 +9,33 @@
 #include "dodge/map/map_io.hpp"
 #include "dodge/map/terrain.hpp"
 #include "dodge/plan/metrics.hpp"
+#include "partition_support.hpp"
 
 namespace dodge::plan {
 namespace {
 
-// Subareas from cell lists in any order (a Partition's are sorted).
-Partition partitionOf(std::vector<std::vector<map::CellId>> cells) {
-  Partition p;
-  for (auto& c : cells) {
-    std::sort(c.begin(), c.end());
-    p.subareas.push_back({std::move(c)});
-  }
-  return p;
-}
+using testing_support::holdersOf;
+using testing_support::keepsCoverageAndShape;
+using testing_support::partitionOf;
 
 // What trimOverlaps promises for `after`, trimmed from `before`: the same cells covered, each
 // subarea still connected and holding its start, gaining only cells others held before, the
 // longest route not longer, and no shared cell left that one of its holders could have dropped.
 testing::AssertionResult isTrimmed(const map::CellGrid& grid, const std::vector<map::CellId>& starts, const Partition& before,
-                                   const Partition& after) {
+                                   const Partition& after, HandOver hand_over = HandOver::kKeepLongest) {
   const map::CellGraph graph(grid);
   const Metrics mb = computeMetrics(grid, before);
   const Metrics ma = computeMetrics(grid, after);
   if (ma.overlap_cells > mb.overlap_cells) return testing::AssertionFailure() << "overlap grew";
-  std::vector<int> held_before(static_cast<std::size_t>(grid.size()), 0);
-  std::vector<int> held_after(static_cast<std::size_t>(grid.size()), 0);
-  for (std::size_t k = 0; k < before.subareas.size(); ++k) {
-    for (const map::CellId c : before.subareas[k].cells) held_before[static_cast<std::size_t>(c)] = 1;
-    for (const map::CellId c : after.subareas[k].cells) held_after[static_cast<std::size_t>(c)] = 1;
+  if (auto kept = keepsCoverageAndShape(grid, starts, before, after); !kept) return kept;
+  if (hand_over == HandOver::kKeepLongest && ma.max > mb.max) {
+    return testing::AssertionFailure() << "longest route grew from " << mb.max << " to " << ma.max;
   }
-  if (held_before != held_after) return testing::AssertionFailure() << "the covered cells changed";
-  if (ma.max > mb.max) return testing::AssertionFailure() << "longest route grew from " << mb.max << " to " << ma.max;
-  std::vector<int> holders(static_cast<std::size_t>(grid.size()), 0);
-  for (const Subarea& s : after.subareas) {
-    for (const map::CellId c : s.cells) ++holders[static_cast<std::size_t>(c)];
-  }
+  if (hand_over == HandOver::kAny && ma.overlap_cells != 0) return testing::AssertionFailure() << ma.overlap_cells << " overlap left";
+  const std::vector<int> holders = holdersOf(grid, after);
   for (std::size_t k = 0; k < after.subareas.size(); ++k) {
     const auto& a = after.subareas[k].cells;
     const auto& b = before.subareas[k].cells;
-    if (!std::is_sorted(a.begin(), a.end())) return testing::AssertionFailure() << "robot " << k << ": not sorted";
     for (const map::CellId c : a) {
       if (std::binary_search(b.begin(), b.end(), c)) continue;
       const bool held = std::any_of(before.subareas.begin(), before.subareas.end(), [&](const Subarea& s) {
@@ -55,8 +43,6 @@ testing::AssertionResult isTrimmed(const map::CellGrid& grid, const std::vector<
       });
       if (!held) return testing::AssertionFailure() << "robot " << k << ": gained cell " << c << " nobody held";
     }
-    if (!std::binary_search(a.begin(), a.end(), starts[k])) return testing::AssertionFailure() << "robot " << k << ": lost its start";
-    if (!graph.isConnected(a)) return testing::AssertionFailure() << "robot " << k << ": not connected";
     for (const map::CellId c : a) {
       if (c == starts[k] || holders[static_cast<std::size_t>(c)] < 2) continue;
       std::vector<map::CellId> without;
@@ -125,16 +111,20 @@ TEST(TrimOverlaps, ACutCellAndWhatLiesBeyondGoToTheOtherHolder) {
 // A cell both subareas need stays in both when handing it over would make the receiver larger
 // than the largest subarea: coverage and the longest route come first.
 TEST(TrimOverlaps, ACellEveryHolderNeedsStaysShared) {
-  const map::CellGrid g = map::parseTextMap(
-      "#.#\n"
-      "...\n"
-      "#.#\n", "cross").grid;
-  const std::vector<map::CellId> starts{g.id({1, 0}), g.id({0, 1})};
-  Partition p = partitionOf({{g.id({1, 0}), g.id({1, 1}), g.id({1, 2})}, {g.id({0, 1}), g.id({1, 1}), g.id({2, 1})}});
+  testing_support::SharedHub hub;
+  const map::CellGrid& g = hub.grid;
+  const std::vector<map::CellId>& starts = hub.starts;
+  Partition& p = hub.partition;
   const Partition before = p;
   EXPECT_EQ(trimOverlaps(g, starts, p), 0);
   EXPECT_EQ(p.subareas[0].cells, before.subareas[0].cells);
   EXPECT_EQ(p.subareas[1].cells, before.subareas[1].cells);
+  // Handing over whatever the receiver's size (before a balancing pass): robot 0, the larger by
+  // index, gives the hub and the cell beyond it to robot 1, and nothing is shared.
+  EXPECT_EQ(trimOverlaps(g, starts, p, HandOver::kAny), 1);
+  EXPECT_EQ(p.subareas[0].cells, (std::vector<map::CellId>{g.id({1, 0})}));
+  EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{g.id({0, 1}), g.id({1, 1}), g.id({1, 2}), g.id({2, 1})}));
+  EXPECT_TRUE(isTrimmed(g, starts, before, p, HandOver::kAny));
 }
 
 // The tree-growing baselines overlap on seeded terrains; trimming their plans keeps every promise.
@@ -151,6 +141,9 @@ TEST(TrimOverlaps, KeepsEveryPromiseOnOverlappingPlans) {
       // A cell held h times counts h (h - 1) / 2 pairs; each drop removes at least one.
       EXPECT_GE(computeMetrics(t.grid, before).overlap_cells - computeMetrics(t.grid, after).overlap_cells, n)
           << name << " seed " << seed;
+      Partition any = before;
+      trimOverlaps(t.grid, t.starts, any, HandOver::kAny);
+      EXPECT_TRUE(isTrimmed(t.grid, t.starts, before, any, HandOver::kAny)) << name << " seed " << seed;
     }
   }
   EXPECT_GT(dropped, 0);

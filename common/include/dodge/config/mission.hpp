@@ -24,6 +24,8 @@
 //     seed: 1                  #   a non-negative integer (up to 2^64 - 1)
 //     keep_overlap: false      #   true or false; false keeps a cell claimed twice in one subarea
 //                              #   where the others stay connected (plan::trimOverlaps)
+//     balance: true            #   true or false; true moves border cells from larger to smaller
+//                              #   neighbouring subareas until the sizes are even (plan::balanceSubareas)
 //   timing:                    # optional, as are all its keys
 //     heartbeat_period_ms: 100 #   an integer in 10..10000
 //     dead_after_ms: 1000      #   an integer in 1..600000, above 2 x heartbeat_period_ms: a peer
@@ -61,6 +63,7 @@ struct PlanningOptions {
   bool greedy = true;      // greedy decoding; false samples actions seeded by `seed`
   std::uint64_t seed = 1;  // the plan's random choices
   bool keep_overlap = false;  // true: subareas as the policy chose them; false: plan::trimOverlaps after
+  bool balance = true;        // plan::balanceSubareas after; false: the sizes the policy chose
 };
 
 struct TimingOptions {

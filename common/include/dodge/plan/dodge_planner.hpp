@@ -3,7 +3,8 @@
 // Path Planning with Reinforcement Learning and Dual Guidance" (Algorithm 1 with the policy of
 // section IV). Robots expand their subareas round by round in id order with the trained policy
 // until the free cells are covered; a cell claimed twice is then kept in one subarea where the
-// others stay connected without it (overlap_trim.hpp). Each robot could run this itself from
+// others stay connected without it (overlap_trim.hpp), and border cells move from larger to
+// smaller neighbouring subareas (balance.hpp). Each robot could run this itself from
 // the shared choices; here one process plays all of them, which gives the same plan.
 
 #include <filesystem>
@@ -19,6 +20,7 @@ struct DodgeOptions {
   std::filesystem::path policy;  // empty: policy::defaultPolicyPath()
   bool sample = false;           // draw actions from the policy (seeded) instead of greedy decoding
   bool keep_overlap = false;     // true: the policy's subareas as chosen; false: trimOverlaps after
+  bool balance = true;           // balanceSubareas after (balance.hpp); false: the policy's sizes
   int threads = 1;               // for each decision (policy::PolicyNet::setThreads); same plan for any count
 };
 
@@ -30,7 +32,8 @@ class DodgePlanner final : public Planner {
   std::string_view name() const override { return "dodge"; }
   // Robot k gets id k (the occupancy slot); throws PlanningError beyond the policy's C_l robots.
   // Subareas are connected and hold their starts. The policy may claim a cell twice; unless
-  // keep_overlap is set, trimOverlaps (overlap_trim.hpp) then keeps it in one holder where it can.
+  // keep_overlap is set, trimOverlaps (overlap_trim.hpp) then keeps it in one holder where it can;
+  // unless balance is off, balanceSubareas (balance.hpp) evens out the sizes.
   Partition plan(const Problem& problem) const override;
 
   const policy::LoadedPolicy& policy() const { return policy_; }

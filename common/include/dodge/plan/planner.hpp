@@ -52,6 +52,7 @@ struct PlannerSettings {
   std::string policy;   // dodge: policy file; empty for the default (policy::defaultPolicyPath())
   bool sample = false;  // dodge: sample actions (seeded by Problem::seed) instead of greedy decoding
   bool keep_overlap = false;  // dodge: keep cells the policy claimed twice in every holder (no trimOverlaps)
+  bool balance = true;        // dodge: even out subarea sizes after (balanceSubareas)
   int threads = 1;            // dodge: threads per decision; the plan is the same for any count
 };
 

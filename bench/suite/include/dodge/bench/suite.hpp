@@ -28,6 +28,7 @@ struct Entry {
   std::string planner;  // plan::makePlanner name
   std::string policy;   // dodge: policy file (empty: the default policy)
   bool keep_overlap = false;  // dodge: the policy's subareas as chosen, no trimOverlaps (the ablation)
+  bool balance = true;        // dodge: balanceSubareas after; false in the ablation
 };
 
 struct SuiteSpec {

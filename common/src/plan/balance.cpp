@@ -1,0 +1,244 @@
+#include "dodge/plan/balance.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "cut_cells.hpp"
+#include "dodge/map/cell_graph.hpp"
+#include "dodge/plan/overlap_trim.hpp"
+
+namespace dodge::plan {
+namespace {
+
+class Balancer {
+ public:
+  Balancer(const map::CellGrid& grid, std::span<const map::CellId> starts, std::vector<Subarea>& subareas)
+      : graph_(grid),
+        starts_(starts),
+        subareas_(subareas),
+        n_(static_cast<std::size_t>(grid.size())),
+        held_(subareas.size() * n_, 0),
+        holders_(n_, 0),
+        cut_(subareas.size() * n_, 0),
+        fresh_(subareas.size(), 0),
+        cuts_(graph_),
+        order_(subareas.size()) {
+    for (std::size_t r = 0; r < subareas_.size(); ++r) {
+      for (const map::CellId c : subareas_[r].cells) {
+        if (c < 0 || c >= grid.size()) throw std::invalid_argument("balanceSubareas: cell " + std::to_string(c) + " is off the grid");
+        held_[r * n_ + static_cast<std::size_t>(c)] = 1;
+        ++holders_[static_cast<std::size_t>(c)];
+      }
+    }
+  }
+
+  // One step: the largest subarea that can gives a border cell to the nearest subarea (in the
+  // graph of who can give a cell to whom) that has at least two cells fewer; the subareas on the
+  // way each pass one cell on, so only the two ends change size. False when no subarea can.
+  bool step() {
+    const std::size_t m = subareas_.size();
+    for (std::size_t r = 0; r < m; ++r) refreshCuts(r);
+    can_.assign(m * m, 0);
+    for (std::size_t x = 0; x < m; ++x) {
+      for (const map::CellId c : subareas_[x].cells) {
+        if (!movable(x, c)) continue;
+        for (const map::CellId nb : graph_.neighbours(c)) {
+          if (nb == map::kNoCell || holders(nb) == 0) continue;
+          for (std::size_t y = 0; y < m; ++y) can_[x * m + y] |= (y != x && holds(y, nb)) ? 1 : 0;
+        }
+      }
+    }
+    std::iota(order_.begin(), order_.end(), std::size_t{0});
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t x, std::size_t y) { return size(x) > size(y); });
+    const std::size_t smallest = size(order_.back());
+    for (const std::size_t a : order_) {
+      if (size(a) < smallest + 2) return false;  // no subarea is two cells smaller
+      if (findChain(a) && applyChain()) return true;
+    }
+    return false;
+  }
+
+  int moved() const { return moved_; }
+
+ private:
+  // Breadth-first from a over can_: the first layer holding a subarea with at least two cells
+  // fewer than a; its smallest (then lowest index) is the receiver. chain_ = a, ..., receiver.
+  bool findChain(std::size_t a) {
+    const std::size_t m = subareas_.size();
+    from_.assign(m, kNone);
+    from_[a] = a;
+    layer_.assign(1, a);
+    while (!layer_.empty()) {
+      next_.clear();
+      std::size_t receiver = kNone;
+      for (const std::size_t x : layer_) {
+        for (std::size_t y = 0; y < m; ++y) {
+          if (!can_[x * m + y] || from_[y] != kNone) continue;
+          from_[y] = x;
+          next_.push_back(y);
+          if (size(y) + 2 <= size(a) && (receiver == kNone || size(y) < size(receiver) || (size(y) == size(receiver) && y < receiver)))
+            receiver = y;
+        }
+      }
+      if (receiver != kNone) {
+        chain_.clear();
+        for (std::size_t y = receiver; y != a; y = from_[y]) chain_.push_back(y);
+        chain_.push_back(a);
+        std::reverse(chain_.begin(), chain_.end());
+        return true;
+      }
+      std::sort(next_.begin(), next_.end());
+      layer_.swap(next_);
+    }
+    return false;
+  }
+
+  // Moves one cell along each link of chain_, from the receiver's end back to the giver, so each
+  // giver still has its cuts as found; a link that no longer has a cell to pass (its receiver
+  // just lost the cell the giver's border touched) undoes the links already moved. Each hop's
+  // cell: most neighbours in the receiver less those in the giver, then lower cell id.
+  bool applyChain() {
+    done_.clear();
+    for (std::size_t i = chain_.size() - 1; i > 0; --i) {
+      const std::size_t from = chain_[i - 1];
+      const std::size_t to = chain_[i];
+      refreshCuts(from);
+      map::CellId best = map::kNoCell;
+      int best_score = 0;
+      for (const map::CellId c : subareas_[from].cells) {
+        if (!movable(from, c) || !touches(to, c)) continue;
+        const int score = compactness(to, from, c);
+        if (best == map::kNoCell || score > best_score) {
+          best = c;
+          best_score = score;
+        }
+      }
+      if (best == map::kNoCell) {
+        for (auto it = done_.rbegin(); it != done_.rend(); ++it) move(std::get<1>(*it), std::get<0>(*it), std::get<2>(*it));
+        moved_ -= 2 * static_cast<int>(done_.size());
+        return false;
+      }
+      move(from, to, best);
+      done_.emplace_back(from, to, best);
+    }
+    return true;
+  }
+
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  std::size_t size(std::size_t r) const { return subareas_[r].cells.size(); }
+  bool holds(std::size_t r, map::CellId c) const { return held_[r * n_ + static_cast<std::size_t>(c)] != 0; }
+  int holders(map::CellId c) const { return holders_[static_cast<std::size_t>(c)]; }
+  // c can leave robot r: held by r alone, not its start, not a cut cell (cuts fresh).
+  bool movable(std::size_t r, map::CellId c) const {
+    const auto cc = static_cast<std::size_t>(c);
+    return c != starts_[r] && holders_[cc] == 1 && !cut_[r * n_ + cc];
+  }
+  bool touches(std::size_t r, map::CellId c) const {
+    for (const map::CellId nb : graph_.neighbours(c)) {
+      if (nb != map::kNoCell && holds(r, nb)) return true;
+    }
+    return false;
+  }
+
+  // Neighbours of c in the receiver minus those in the giver: a cell that sticks into the
+  // receiver moves first, which keeps both borders short.
+  int compactness(std::size_t to, std::size_t from, map::CellId c) const {
+    int score = 0;
+    for (const map::CellId nb : graph_.neighbours(c)) {
+      if (nb == map::kNoCell) continue;
+      score += (holds(to, nb) ? 1 : 0) - (holds(from, nb) ? 1 : 0);
+    }
+    return score;
+  }
+
+  void refreshCuts(std::size_t r) {
+    if (fresh_[r]) return;
+    const std::vector<map::CellId>& cells = subareas_[r].cells;
+    cuts_.find(cells, starts_[r]);
+    for (std::size_t k = 0; k < cells.size(); ++k) cut_[r * n_ + static_cast<std::size_t>(cells[k])] = cuts_.cut(k) ? 1 : 0;
+    fresh_[r] = 1;
+  }
+
+  void move(std::size_t from, std::size_t to, map::CellId c) {
+    std::vector<map::CellId>& give = subareas_[from].cells;
+    std::vector<map::CellId>& take = subareas_[to].cells;
+    give.erase(std::lower_bound(give.begin(), give.end(), c));
+    take.insert(std::lower_bound(take.begin(), take.end(), c), c);
+    held_[from * n_ + static_cast<std::size_t>(c)] = 0;
+    held_[to * n_ + static_cast<std::size_t>(c)] = 1;
+    cut_[from * n_ + static_cast<std::size_t>(c)] = 0;
+    fresh_[from] = fresh_[to] = 0;
+    ++moved_;
+  }
+
+  map::CellGraph graph_;
+  std::span<const map::CellId> starts_;
+  std::vector<Subarea>& subareas_;
+  std::size_t n_;                       // cells on the grid
+  std::vector<std::uint8_t> held_;      // robot-major: held_[r * n_ + c]
+  std::vector<int> holders_;            // per cell
+  std::vector<std::uint8_t> cut_;       // robot-major, valid where fresh_[r]
+  std::vector<std::uint8_t> fresh_;     // per robot
+  detail::CutCells cuts_;
+  std::vector<std::size_t> order_;
+  std::vector<std::uint8_t> can_;  // can_[x * m + y]: x has a movable cell next to y
+  std::vector<std::size_t> from_, layer_, next_, chain_;
+  std::vector<std::tuple<std::size_t, std::size_t, map::CellId>> done_;  // (from, to, cell) this chain
+  int moved_ = 0;
+};
+
+void checkCounts(const char* what, std::span<const map::CellId> starts, const Partition& partition) {
+  if (starts.size() != partition.subareas.size()) {
+    throw std::invalid_argument(std::string(what) + ": " + std::to_string(starts.size()) + " starts for " +
+                                std::to_string(partition.subareas.size()) + " subareas");
+  }
+}
+
+}  // namespace
+
+int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
+  checkCounts("balanceSubareas", starts, partition);
+  Balancer balancer(grid, starts, partition.subareas);
+  // Each step lowers the sum of squared sizes by at least two, so this ends.
+  while (balancer.step()) {
+  }
+  return balancer.moved();
+}
+
+PostPassResult runPostPass(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition,
+                           const PostPass& pass) {
+  PostPassResult result;
+  if (!pass.balance) {
+    if (pass.trim) result.trimmed = trimOverlaps(grid, starts, partition);
+    return result;
+  }
+  if (!pass.trim) {
+    result.moved = balanceSubareas(grid, starts, partition);
+    return result;
+  }
+  // Balancing evens out what a hand-over piles onto its receiver, so every hand-over may go ahead
+  // (no cell stays shared). Around a hub that several subareas need, though, a shared cell can
+  // give a shorter longest route than any split: both are tried, and the shorter longest route
+  // wins, then the smaller overlap.
+  Partition any = partition;
+  PostPassResult any_result{trimOverlaps(grid, starts, any, HandOver::kAny), 0};
+  any_result.moved = balanceSubareas(grid, starts, any);
+  result.trimmed = trimOverlaps(grid, starts, partition, HandOver::kKeepLongest);
+  result.moved = balanceSubareas(grid, starts, partition);
+  const auto longest = [](const Partition& p) {
+    std::size_t most = 0;
+    for (const Subarea& s : p.subareas) most = std::max(most, s.cells.size());
+    return most;
+  };
+  if (longest(any) <= longest(partition)) {
+    partition = std::move(any);
+    return any_result;
+  }
+  return result;
+}
+
+}  // namespace dodge::plan
