@@ -27,3 +27,12 @@ dodge_set_warnings(fleet_test)
 gtest_discover_tests(fleet_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS system
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
+
+# `dodge` as a process: how it answers SIGINT and SIGTERM. No DDS.
+add_executable(cli_signal_test cli_signal_test.cpp)
+target_link_libraries(cli_signal_test PRIVATE GTest::gtest GTest::gtest_main)
+target_include_directories(cli_signal_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(cli_signal_test PRIVATE DODGE_CLI_BIN="$<TARGET_FILE:dodge>")
+add_dependencies(cli_signal_test dodge)
+dodge_set_warnings(cli_signal_test)
+gtest_discover_tests(cli_signal_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)

@@ -13,7 +13,8 @@ namespace dodge::cli {
 // 0 success, 1 a run that failed its goal (e.g. incomplete coverage), 2 bad usage or input.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
-// Set by main's SIGINT/SIGTERM handler; long commands (train) stop cleanly when it turns true.
+// Set by main's SIGINT/SIGTERM handler during `dodge train`, which stops cleanly (checkpoint
+// written) when it turns true; the other commands are ended by those signals at once.
 std::atomic<bool>& stopRequested();
 
 }  // namespace dodge::cli

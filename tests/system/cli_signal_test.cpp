@@ -1,0 +1,64 @@
+// `dodge` as a process: Ctrl-C (SIGINT) and SIGTERM end a long plan or bench at once; training
+// stops at its next batch with a checkpoint written.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "child_process.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+using dodge::testing_support::ChildProcess;
+using dodge::testing_support::TempDir;
+using namespace std::chrono_literals;
+
+class DodgeSignals : public testing::TestWithParam<int> {};
+
+// A 49x49 learned plan on one thread takes minutes: the signal must end it within seconds.
+TEST_P(DodgeSignals, EndALongPlanAtOnce) {
+  const TempDir dir;
+  ChildProcess plan({DODGE_CLI_BIN, "plan", "--terrain", "49x49:1", "--robots", "8", "--planner", "dodge", "--threads", "1"},
+                    dir.path() / "plan.log");
+  std::this_thread::sleep_for(1s);
+  ASSERT_FALSE(plan.poll()) << plan.output();
+  plan.signal(GetParam());
+  const auto status = plan.waitFor(10s);
+  ASSERT_TRUE(status) << "still running 10 s after signal " << GetParam();
+  EXPECT_EQ(*status, 128 + GetParam()) << plan.output();
+}
+
+TEST_P(DodgeSignals, EndABenchAtOnce) {
+  const TempDir dir;
+  ChildProcess bench({DODGE_CLI_BIN, "bench", "table1", "--runs", "2", "--planners", "dodge", "--threads", "1", "--out",
+                      (dir.path() / "bench").string()},
+                     dir.path() / "bench.log");
+  std::this_thread::sleep_for(1s);
+  ASSERT_FALSE(bench.poll()) << bench.output();
+  bench.signal(GetParam());
+  const auto status = bench.waitFor(10s);
+  ASSERT_TRUE(status) << "still running 10 s after signal " << GetParam();
+  EXPECT_EQ(*status, 128 + GetParam()) << bench.output();
+}
+
+// Training catches the signal, finishes the batch in hand, writes its checkpoint and exits 0.
+TEST_P(DodgeSignals, StopTrainingWithACheckpoint) {
+  const TempDir dir;
+  ChildProcess train({DODGE_CLI_BIN, "train", "--out", (dir.path() / "run").string(), "--episodes", "100000000", "--threads", "1"},
+                     dir.path() / "train.log");
+  std::this_thread::sleep_for(2s);
+  ASSERT_FALSE(train.poll()) << train.output();
+  train.signal(GetParam());
+  const auto status = train.waitFor(30s);
+  ASSERT_TRUE(status) << "still training 30 s after signal " << GetParam();
+  EXPECT_EQ(*status, 0) << train.output();
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "run" / "checkpoint.bin")) << train.output();
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, DodgeSignals, testing::Values(SIGINT, SIGTERM),
+                         [](const testing::TestParamInfo<int>& p) { return p.param == SIGINT ? "Interrupt" : "Terminate"; });
+
+}  // namespace
