@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "child_process.hpp"
 #include "temp_dir.hpp"
@@ -18,30 +19,26 @@ using namespace std::chrono_literals;
 
 class DodgeSignals : public testing::TestWithParam<int> {};
 
-// A 49x49 learned plan on one thread takes minutes: the signal must end it within seconds.
-TEST_P(DodgeSignals, EndALongPlanAtOnce) {
-  const TempDir dir;
-  ChildProcess plan({DODGE_CLI_BIN, "plan", "--terrain", "49x49:1", "--robots", "8", "--planner", "dodge", "--threads", "1"},
-                    dir.path() / "plan.log");
+// Starts `dodge ARGS...`, which would run for minutes, signals it after a second and expects it
+// to be ended by that signal within seconds.
+void expectEndedAtOnce(const std::vector<std::string>& args, int sig, const TempDir& dir) {
+  std::vector<std::string> argv{DODGE_CLI_BIN};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess dodge(argv, dir.path() / "dodge.log");
   std::this_thread::sleep_for(1s);
-  ASSERT_FALSE(plan.poll()) << plan.output();
-  plan.signal(GetParam());
-  const auto status = plan.waitFor(10s);
-  ASSERT_TRUE(status) << "still running 10 s after signal " << GetParam();
-  EXPECT_EQ(*status, 128 + GetParam()) << plan.output();
+  ASSERT_FALSE(dodge.poll()) << dodge.output();
+  dodge.signal(sig);
+  const auto status = dodge.waitFor(10s);
+  ASSERT_TRUE(status) << args.front() << ": still running 10 s after signal " << sig;
+  EXPECT_EQ(*status, 128 + sig) << dodge.output();
 }
 
-TEST_P(DodgeSignals, EndABenchAtOnce) {
+// A 49x49 learned plan on one thread takes minutes, a bench of them longer.
+TEST_P(DodgeSignals, EndALongPlanOrBenchAtOnce) {
   const TempDir dir;
-  ChildProcess bench({DODGE_CLI_BIN, "bench", "table1", "--runs", "2", "--planners", "dodge", "--threads", "1", "--out",
-                      (dir.path() / "bench").string()},
-                     dir.path() / "bench.log");
-  std::this_thread::sleep_for(1s);
-  ASSERT_FALSE(bench.poll()) << bench.output();
-  bench.signal(GetParam());
-  const auto status = bench.waitFor(10s);
-  ASSERT_TRUE(status) << "still running 10 s after signal " << GetParam();
-  EXPECT_EQ(*status, 128 + GetParam()) << bench.output();
+  expectEndedAtOnce({"plan", "--terrain", "49x49:1", "--robots", "8", "--planner", "dodge", "--threads", "1"}, GetParam(), dir);
+  expectEndedAtOnce({"bench", "table1", "--runs", "2", "--planners", "dodge", "--threads", "1", "--out", (dir.path() / "bench").string()},
+                    GetParam(), dir);
 }
 
 // Training catches the signal, finishes the batch in hand, writes its checkpoint and exits 0.
