@@ -91,32 +91,41 @@ void scatterAddRows(MatrixIn<T> src, RowList rows, MatrixOut<T> dst) {
   for (std::size_t r = 0; r < rows.size(); ++r) dst.row(rows[r]) += src.row(static_cast<Index>(r));
 }
 
-// Row i of u becomes softmax(scale * u_i), eq. (7); the row maximum is subtracted first.
-template <typename T>
-void softmaxRowsInPlace(Matrix<T>& u, T scale) {
-  constexpr Index kChunk = 64;  // rows per task on the PoolScope's pool
-  auto chunk = [&](int c) {
-    const Index end = std::min<Index>(u.rows(), (c + 1) * kChunk);
-    for (Index i = c * kChunk; i < end; ++i) {
-      auto row = u.row(i).array();
-      const T top = row.maxCoeff();
-      row = ((row - top) * scale).exp();
-      row /= row.sum();
-    }
-  };
-  runTasks(static_cast<int>((u.rows() + kChunk - 1) / kChunk), u.size() >= (Index{1} << 20), chunk);
+// Row u becomes softmax(scale * u), eq. (7); the row maximum is subtracted first.
+template <typename Row, typename T>
+void softmaxRow(Row&& u, T scale) {
+  auto row = u.array();
+  const T top = row.maxCoeff();
+  row = ((row - top) * scale).exp();
+  row /= row.sum();
 }
 
-// Scores, softmax and output once cache.q holds the query rows (eqs. 6-8).
+// Scores, softmax and output once cache.q holds the query rows (eqs. 6-8), a block of query rows
+// at a time: each block's scores are still in cache when its softmax and its output read them
+// (the whole [M×N] matrix is 23 MB at 2402 nodes). The blocks are as many rows as the output
+// product's tiles, so each tile of Out sums the same depth blocks in the same order, and every
+// weight a_ij still lands in c.a for the backward pass.
 template <typename T>
 void attentionCoreForward(MatrixIn<T> h, MatrixIn<T> wk, MatrixIn<T> wv, MatrixOut<T> out, AttentionCache<T>& c) {
   assert(c.k.rows() == h.rows() && c.a.cols() == h.rows() && c.a.rows() == c.q.rows());
   assert(out.rows() == c.q.rows() && out.cols() == wv.cols());
   multiply(c.k, h, wk);
   multiply(c.v, h, wv);
-  multiply(c.a, c.q, c.k.transpose());
-  softmaxRowsInPlace(c.a, T(1) / std::sqrt(static_cast<T>(c.q.cols())));
-  multiply(out, c.a, c.v);
+  constexpr Index kBlock = 128;
+  const Index m = c.q.rows();
+  const Index n = c.k.rows();
+  const T scale = T(1) / std::sqrt(static_cast<T>(c.q.cols()));
+  auto block = [&](int b) {
+    const PoolScope alone(nullptr);  // this block's products stay on the thread that runs it
+    const Index i0 = b * kBlock;
+    const Index rows = std::min(kBlock, m - i0);
+    auto a = c.a.middleRows(i0, rows);
+    multiply(a, c.q.middleRows(i0, rows), c.k.transpose());
+    for (Index i = 0; i < rows; ++i) softmaxRow(a.row(i), scale);
+    multiply(out.middleRows(i0, rows), a, c.v);
+  };
+  // Threads for the same amount of work as in product().
+  runTasks(static_cast<int>((m + kBlock - 1) / kBlock), 2 * m * n * c.q.cols() >= (Index{1} << 24), block);
 }
 
 // Leaves dQ in c.dq; accumulates the K and V paths into dH, dW^K, dW^V.

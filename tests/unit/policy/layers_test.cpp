@@ -290,6 +290,27 @@ TEST(SelfAttention, WeightsAreAStableRowSoftmax) {
   for (Index i = 0; i < n; ++i) EXPECT_NEAR(cache.a.row(i).sum(), 1.0, 1e-12) << "row " << i;
 }
 
+// Scores, softmax and output go a block of 128 query rows at a time; over several blocks (the last
+// one partial) the layer is still eqs. (6)-(8) computed plainly, and every weight is kept for the
+// backward pass.
+TEST(SelfAttention, BlocksOfQueryRowsMatchThePlainComputation) {
+  Rng rng(34);
+  const Index n = 300, d = 8;
+  Md h = randomMatrix(n, d, rng), wq = randomMatrix(d, d, rng), wk = randomMatrix(d, d, rng);
+  Md wv = randomMatrix(d, d, rng), y(n, d);
+  AttentionCache<double> cache;
+  cache.resize(n, n, d);
+  selfAttentionForward(h, wq, wk, wv, y, cache);
+  const Md q = h * wq, k = h * wk, v = h * wv;
+  Md a = q * k.transpose() / std::sqrt(static_cast<double>(d));
+  for (Index i = 0; i < n; ++i) {
+    a.row(i).array() = (a.row(i).array() - a.row(i).maxCoeff()).exp();
+    a.row(i) /= a.row(i).sum();
+  }
+  EXPECT_LT(maxAbsDiff(cache.a, a), 1e-14);
+  EXPECT_LT(maxAbsDiff(y, a * v), 1e-12);
+}
+
 TEST(SelfAttention, RowsVariantEqualsFullLayerOnThoseRows) {
   Rng rng(33);
   const Index n = 7, d = 4;
