@@ -4,8 +4,8 @@
 # | overlap rate | runs with ratio <= 1.01 | plan s median | plan s worst |
 # usage: bench/plan-sweep.sh PLANNER ROBOTS SIZE FIRST_SEED LAST_SEED [DODGE_BINARY]
 # e.g.   bench/plan-sweep.sh darp 20 49x49 1 35
-# Extra `dodge plan` options come from DODGE_PLAN_ARGS, e.g. DODGE_PLAN_ARGS=--keep-overlap to
-# compare policies as trained (without the overlap trim).
+# Extra `dodge plan` options come from DODGE_PLAN_ARGS, e.g. DODGE_PLAN_ARGS="--keep-overlap
+# --no-balance" to compare policies as trained (without the overlap trim and the balance pass).
 set -euo pipefail
 planner=$1 robots=$2 size=$3 first=$4 last=$5
 dodge=${6:-build/release/cli/dodge}

@@ -93,13 +93,16 @@ TEST(Cli, TheShippedPolicyPlansWithFullCoverage) {
 }
 
 // The overlap rate (percent) of `dodge plan`'s summary row for `planner`.
-double overlapRate(const std::string& out, const std::string& planner) {
+// Column `column` (0: planner) of the metrics row that `dodge plan` prints.
+double metric(const std::string& out, const std::string& planner, int column) {
   const std::size_t row = out.find("| " + planner + " |");
   if (row == std::string::npos) return -1.0;
   std::size_t at = row;
-  for (int bar = 0; bar < 6; ++bar) at = out.find('|', at + 1);
+  for (int bar = 0; bar < column; ++bar) at = out.find('|', at + 1);
   return std::stod(out.substr(at + 1));
 }
+double ratio(const std::string& out, const std::string& planner) { return metric(out, planner, 5); }
+double overlapRate(const std::string& out, const std::string& planner) { return metric(out, planner, 6); }
 
 // The shipped policy claims cells twice on this terrain; by default they are trimmed.
 TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
@@ -112,6 +115,19 @@ TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
   ASSERT_EQ(kept.status, 0) << kept.err;
   EXPECT_LT(overlapRate(trimmed.out, "dodge"), overlapRate(kept.out, "dodge")) << trimmed.out << kept.out;
   EXPECT_GT(overlapRate(kept.out, "dodge"), 0.0) << kept.out;
+}
+
+// By default the subareas are balanced after the trim; --no-balance leaves the policy's sizes.
+TEST(Cli, DodgeBalancesUnlessAskedNotTo) {
+  const std::vector<std::string> base{"plan", "--terrain", "20x20:1", "--robots", "8", "--planner", "dodge"};
+  const Result balanced = dodge(base);
+  std::vector<std::string> no_balance = base;
+  no_balance.push_back("--no-balance");
+  const Result uneven = dodge(no_balance);
+  ASSERT_EQ(balanced.status, 0) << balanced.err;
+  ASSERT_EQ(uneven.status, 0) << uneven.err;
+  EXPECT_LT(ratio(balanced.out, "dodge"), ratio(uneven.out, "dodge")) << balanced.out << uneven.out;
+  EXPECT_GE(ratio(balanced.out, "dodge"), 1.0) << balanced.out;
 }
 
 // Threads per decision change the speed, not the plan.
