@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <stdexcept>
-#include <string>
 #include <tuple>
 
 #include "cut_cells.hpp"
@@ -28,7 +26,6 @@ class Balancer {
         order_(subareas.size()) {
     for (std::size_t r = 0; r < subareas_.size(); ++r) {
       for (const map::CellId c : subareas_[r].cells) {
-        if (c < 0 || c >= grid.size()) throw std::invalid_argument("balanceSubareas: cell " + std::to_string(c) + " is off the grid");
         held_[r * n_ + static_cast<std::size_t>(c)] = 1;
         ++holders_[static_cast<std::size_t>(c)];
       }
@@ -170,7 +167,6 @@ class Balancer {
     take.insert(std::lower_bound(take.begin(), take.end(), c), c);
     held_[from * n_ + static_cast<std::size_t>(c)] = 0;
     held_[to * n_ + static_cast<std::size_t>(c)] = 1;
-    cut_[from * n_ + static_cast<std::size_t>(c)] = 0;
     fresh_[from] = fresh_[to] = 0;
     ++moved_;
   }
@@ -181,7 +177,7 @@ class Balancer {
   std::size_t n_;                       // cells on the grid
   std::vector<std::uint8_t> held_;      // robot-major: held_[r * n_ + c]
   std::vector<int> holders_;            // per cell
-  std::vector<std::uint8_t> cut_;       // robot-major, valid where fresh_[r]
+  std::vector<std::uint8_t> cut_;       // robot-major, valid for r's cells where fresh_[r]
   std::vector<std::uint8_t> fresh_;     // per robot
   detail::CutCells cuts_;
   std::vector<std::size_t> order_;
@@ -191,17 +187,10 @@ class Balancer {
   int moved_ = 0;
 };
 
-void checkCounts(const char* what, std::span<const map::CellId> starts, const Partition& partition) {
-  if (starts.size() != partition.subareas.size()) {
-    throw std::invalid_argument(std::string(what) + ": " + std::to_string(starts.size()) + " starts for " +
-                                std::to_string(partition.subareas.size()) + " subareas");
-  }
-}
-
 }  // namespace
 
 int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
-  checkCounts("balanceSubareas", starts, partition);
+  detail::checkPostPassInput("balanceSubareas", grid, starts, partition);
   Balancer balancer(grid, starts, partition.subareas);
   // Each step lowers the sum of squared sizes by at least two, so this ends.
   while (balancer.step()) {

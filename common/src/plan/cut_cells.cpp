@@ -1,8 +1,23 @@
 #include "cut_cells.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace dodge::plan::detail {
+
+void checkPostPassInput(const char* pass, const map::CellGrid& grid, std::span<const map::CellId> starts,
+                        const Partition& partition) {
+  if (starts.size() != partition.subareas.size()) {
+    throw std::invalid_argument(std::string(pass) + ": " + std::to_string(starts.size()) + " starts for " +
+                                std::to_string(partition.subareas.size()) + " subareas");
+  }
+  for (const Subarea& s : partition.subareas) {
+    for (const map::CellId c : s.cells) {
+      if (c < 0 || c >= grid.size()) throw std::invalid_argument(std::string(pass) + ": cell " + std::to_string(c) + " is off the grid");
+    }
+  }
+}
 
 void CutCells::find(const std::vector<map::CellId>& cells, map::CellId start) {
   const std::size_t n = cells.size();

@@ -1,15 +1,22 @@
 #pragma once
-// Cut cells (articulation points) of the 4-connected subgraph induced by one subarea: the cells a
-// subarea cannot lose without falling apart. Shared by the post-passes that move cells between
-// subareas (overlap_trim.cpp, balance.cpp).
+// What the post-passes that move cells between subareas (overlap_trim.cpp, balance.cpp) share:
+// the check of their input, and the cut cells (articulation points) of the 4-connected subgraph
+// induced by one subarea, the cells a subarea cannot lose without falling apart.
 
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "dodge/map/cell_graph.hpp"
+#include "dodge/plan/planner.hpp"
 
 namespace dodge::plan::detail {
+
+// Throws std::invalid_argument, naming `pass`, when the starts and subareas differ in number or a
+// subarea holds a cell off the grid.
+void checkPostPassInput(const char* pass, const map::CellGrid& grid, std::span<const map::CellId> starts,
+                        const Partition& partition);
 
 // Tarjan's low-link DFS from the robot's start, iterative so large subareas cannot overflow the
 // stack. Cells the DFS does not reach are reported as cuts: they are never removed. Scratch is

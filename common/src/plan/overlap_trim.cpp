@@ -1,9 +1,8 @@
 #include "dodge/plan/overlap_trim.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
-#include <stdexcept>
-#include <string>
 #include <utility>
 
 #include "dodge/map/cell_graph.hpp"
@@ -25,10 +24,7 @@ class Trimmer {
         cuts_(graph_),
         order_(subareas.size()) {
     for (const Subarea& s : subareas_) {
-      for (const map::CellId c : s.cells) {
-        if (c < 0 || c >= grid.size()) throw std::invalid_argument("trimOverlaps: cell " + std::to_string(c) + " is off the grid");
-        ++holders_[static_cast<std::size_t>(c)];
-      }
+      for (const map::CellId c : s.cells) ++holders_[static_cast<std::size_t>(c)];
     }
   }
 
@@ -57,11 +53,11 @@ class Trimmer {
   // resulting b. False when none.
   bool handOverOne() {
     sortBySize();
-    const std::size_t limit = hand_over_ == HandOver::kAny ? static_cast<std::size_t>(-2)
-                                                            : subareas_[order_.front()].cells.size();  // the longest route's cells
+    const bool bounded = hand_over_ == HandOver::kKeepLongest;
+    const std::size_t limit = subareas_[order_.front()].cells.size();  // the longest route's cells
     for (const std::size_t a : order_) {
       const std::vector<map::CellId>& cells = subareas_[a].cells;
-      std::size_t best_size = limit + 1;
+      std::size_t best_size = std::numeric_limits<std::size_t>::max();
       std::size_t best_to = 0;
       map::CellId best_cell = map::kNoCell;
       for (const map::CellId c : cells) {
@@ -72,7 +68,7 @@ class Trimmer {
           if (b == a || !std::binary_search(to.begin(), to.end(), c)) continue;
           std::size_t size = to.size();
           for (const map::CellId x : moved_) size += std::binary_search(to.begin(), to.end(), x) ? 0 : 1;
-          if (size <= limit && size < best_size) {
+          if ((!bounded || size <= limit) && size < best_size) {
             best_size = size;
             best_to = b;
             best_cell = c;
@@ -157,10 +153,7 @@ class Trimmer {
 
 int trimOverlaps(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition,
                  HandOver hand_over) {
-  if (starts.size() != partition.subareas.size()) {
-    throw std::invalid_argument("trimOverlaps: " + std::to_string(starts.size()) + " starts for " +
-                                std::to_string(partition.subareas.size()) + " subareas");
-  }
+  detail::checkPostPassInput("trimOverlaps", grid, starts, partition);
   Trimmer trimmer(grid, starts, partition.subareas, hand_over);
   // Each step lowers the count of surplus holders by at least one, so this ends.
   while (trimmer.dropOne() || trimmer.handOverOne()) {
