@@ -29,7 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 
-add_subdirectory(common)
+add_subdirectory(lib)
 add_subdirectory(idl)
 add_subdirectory(train)
 add_subdirectory(bench/suite)

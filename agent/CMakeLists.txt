@@ -10,7 +10,7 @@ add_library(dodge_agent_core
 )
 add_library(dodge::agent_core ALIAS dodge_agent_core)
 target_include_directories(dodge_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_agent_core PUBLIC dodge::common)
+target_link_libraries(dodge_agent_core PUBLIC dodge::config dodge::policy dodge::route)
 dodge_set_warnings(dodge_agent_core)
 
 # The Fast DDS adaptor and the daemon around it: the only part of the agent that includes DDS.

@@ -7,13 +7,14 @@
 #include "dodge/plan/balance.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/planners/registry.hpp"
 
 namespace {
 
 void runPlanner(benchmark::State& state, const char* name) {
   const int robots = static_cast<int>(state.range(0));
   const auto terrain = dodge::map::generateTerrain({49, 49, 7, robots});
-  const auto planner = dodge::plan::makePlanner(name);
+  const auto planner = dodge::planners::registry().make(name);
   const dodge::plan::Problem problem{&terrain.grid, terrain.starts, 7};
   dodge::plan::Partition partition;
   for (auto _ : state) {
@@ -34,7 +35,7 @@ void BM_Darp49(benchmark::State& state) { runPlanner(state, "darp"); }
 void runPostPass(benchmark::State& state, const char* name) {
   const int robots = static_cast<int>(state.range(0));
   const auto terrain = dodge::map::generateTerrain({49, 49, 7, robots});
-  const dodge::plan::Partition input = dodge::plan::makePlanner(name)->plan({&terrain.grid, terrain.starts, 7});
+  const dodge::plan::Partition input = dodge::planners::registry().make(name)->plan({&terrain.grid, terrain.starts, 7});
   dodge::plan::Partition partition;
   for (auto _ : state) {
     state.PauseTiming();

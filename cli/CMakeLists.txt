@@ -3,6 +3,7 @@ add_library(dodge_cli
   src/bench_command.cpp
   src/cli.cpp
   src/mission_command.cpp
+  src/planner_options.cpp
   src/plan_command.cpp
   src/scenario.cpp
   src/terrain_command.cpp
@@ -10,7 +11,7 @@ add_library(dodge_cli
 )
 add_library(dodge::cli ALIAS dodge_cli)
 target_include_directories(dodge_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_cli PUBLIC dodge::common dodge::train PRIVATE dodge::bench_suite)
+target_link_libraries(dodge_cli PUBLIC dodge::core PRIVATE dodge::config dodge::io dodge::planners dodge::train dodge::bench_suite)
 dodge_set_warnings(dodge_cli)
 
 add_executable(dodge main.cpp)

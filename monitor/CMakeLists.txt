@@ -7,7 +7,7 @@ add_library(dodge_monitor_core
 )
 add_library(dodge::monitor_core ALIAS dodge_monitor_core)
 target_include_directories(dodge_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_monitor_core PUBLIC dodge::agent_core dodge::common)
+target_link_libraries(dodge_monitor_core PUBLIC dodge::agent_core dodge::config dodge::io)
 dodge_set_warnings(dodge_monitor_core)
 
 # dodge-monitor: the view fed over DDS (the agent's DDS adaptor, monitor role).

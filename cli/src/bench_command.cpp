@@ -9,25 +9,38 @@
 #include <mutex>
 #include <optional>
 #include <ostream>
+#include <set>
 #include <thread>
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "planner_options.hpp"
 #include "dodge/bench/suite.hpp"
 #include "dodge/core/args.hpp"
 #include "dodge/core/error.hpp"
+#include "dodge/core/exit_status.hpp"
 #include "dodge/io/plan_json.hpp"
 #include "dodge/io/plan_svg.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/planners/registry.hpp"
 #include "dodge/route/stc.hpp"
 
 namespace dodge::cli::detail {
 namespace {
 
+// --threads here is the number of plans run at once; each plan runs on one thread.
+const std::set<std::string> kOwnOptions{"threads"};
+
+std::string plannerList() {
+  std::string out;
+  for (const auto& n : planners::registry().names()) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+
 std::string benchHelp() {
   return "usage: dodge bench table1|extension|ablation [--runs N] [--planners LIST] [--threads T] [--out DIR]\n"
          "                  [--first-seed S] [--size RxC] [--robots LIST] [--policy FILE] [--variants LIST]\n"
-         "                  [--keep-overlap] [--no-balance]\n"
+         "                  [planner options]\n"
          "\n"
          "Reproduces the paper's experiments on seeded outdoor terrains (10% obstacles, random\n"
          "starts), the same terrains for every planner:\n"
@@ -44,16 +57,14 @@ std::string benchHelp() {
          "\n"
          "options:\n"
          "  --runs N              terrains per team size (seeds S..S+N-1)\n"
-         "  --planners LIST       comma-separated, of voronoi,darp,mfc,awstc,dodge (default all)\n"
+         "  --planners LIST       comma-separated, of " + plannerList() + " (default all)\n"
          "  --threads T           worker threads (default: every core); results do not depend on it\n"
          "  --out DIR             output folder (default out/bench/NAME)\n"
          "  --first-seed S        first terrain seed (default 1)\n"
          "  --size RxC            map size in cells instead of the experiment's\n"
          "  --robots LIST         team sizes instead of the experiment's, e.g. 8,14,20\n"
-         "  --policy FILE         dodge's policy (default configs/policy/dodge.policy or $DODGE_POLICY)\n"
          "  --variants LIST       ablation: LABEL=FILE,... policies to compare instead of the defaults\n"
-         "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
-         "  --no-balance          dodge: leave the subareas as large as the policy made them\n"
+         + plannerOptionsHelp(kOwnOptions) +
          "  --help                this text\n";
 }
 
@@ -138,9 +149,10 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   }
   if (argv.empty() || argv[0].starts_with("--")) throw UsageError("bench: expected table1, extension or ablation first\n" + benchHelp());
   const std::string name = argv[0];
-  const Args args("dodge bench " + name, std::vector<std::string>(argv.begin() + 1, argv.end()),
-                  {"--runs", "--planners", "--threads", "--out", "--first-seed", "--size", "--robots", "--policy", "--variants"},
-                  {"--help", "--keep-overlap", "--no-balance"});
+  PlannerFlags flags = plannerFlags(kOwnOptions);
+  flags.valued.insert({"--runs", "--planners", "--threads", "--out", "--first-seed", "--size", "--robots", "--variants"});
+  flags.switches.insert("--help");
+  const Args args("dodge bench " + name, std::vector<std::string>(argv.begin() + 1, argv.end()), flags.valued, flags.switches);
   if (args.has("--help")) {
     out << benchHelp();
     return 0;
@@ -151,7 +163,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   spec.threads = static_cast<int>(args.integer("--threads", 1, 1024, cores));
   if (const auto size = args.value("--size")) {
-    const map::TerrainSpec t = map::parseTerrainSpec(*size + ":1");
+    const map::TerrainSpec t = map::parseTerrainSpec(*size + ":1", "--size");
     spec.rows = t.rows;
     spec.cols = t.cols;
   }
@@ -175,12 +187,13 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
         if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
           throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
         }
-        spec.entries.push_back({item.substr(0, eq), "dodge", item.substr(eq + 1), true, false});
+        spec.entries.push_back(bench::ablationVariant(item.substr(0, eq), item.substr(eq + 1)));
       }
     }
     for (const bench::Entry& e : spec.entries) {
-      if (!std::filesystem::exists(e.policy)) {
-        throw InputError(e.policy + ": ablation variant '" + e.label + "': no such policy file\n"
+      const std::string policy = e.options.text("policy").value_or("");
+      if (!std::filesystem::exists(policy)) {
+        throw InputError(policy + ": ablation variant '" + e.label + "': no such policy file\n"
                          "hint: train the variants (configs/policy/README.md, \"Ablation\") or pass --variants LABEL=FILE,...");
       }
     }
@@ -188,18 +201,9 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     if (args.has("--variants")) throw UsageError("--variants: only the ablation takes variants");
     if (const auto list = args.value("--planners")) {
       spec.entries.clear();
-      for (const std::string& item : splitList(*list)) {
-        const auto known = plan::plannerNames();
-        if (std::find(known.begin(), known.end(), item) == known.end()) plan::makePlanner(item);  // throws, naming the known ones
-        spec.entries.push_back({item, item, ""});
-      }
+      for (const std::string& item : splitList(*list)) spec.entries.push_back({item, plannerNamed(item, "--planners").name, {}});
     }
-    for (bench::Entry& e : spec.entries) {
-      if (e.planner != "dodge") continue;
-      e.policy = args.valueOr("--policy", "");
-      e.keep_overlap = args.has("--keep-overlap");
-      e.balance = !args.has("--no-balance");
-    }
+    for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, plannerNamed(e.planner, "--planners"), kOwnOptions);
   }
   const std::filesystem::path dir = args.valueOr("--out", "out/bench/" + name);
   std::filesystem::create_directories(dir);
@@ -223,7 +227,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
     std::vector<bench::Curve> curves;
     for (const bench::Entry& e : spec.entries) {
-      if (const auto csv = curveOf(e.policy)) curves.push_back({e.label, csv->string()});
+      if (const auto csv = curveOf(e.options.text("policy").value_or(""))) curves.push_back({e.label, csv->string()});
     }
     if (curves.size() == spec.entries.size()) io::writeTextFile(dir / "learning-curves.svg", bench::learningCurvesSvg(curves));
   }
@@ -236,9 +240,9 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   for (const bench::RunResult& r : result.runs) incomplete += r.metrics.full_coverage ? 0 : 1;
   if (incomplete > 0) {
     err << "dodge bench: " << incomplete << " runs left cells uncovered (see runs.csv, full_coverage = 0)\n";
-    return 1;
+    return exit_status::kFailed;
   }
-  return 0;
+  return exit_status::kOk;
 }
 
 }  // namespace dodge::cli::detail

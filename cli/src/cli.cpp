@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "dodge/core/error.hpp"
+#include "dodge/core/exit_status.hpp"
 
 namespace dodge::cli {
 
@@ -47,7 +48,7 @@ std::atomic<bool>& stopRequested() {
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     (args.empty() ? err : out) << kUsage;
-    return args.empty() ? 2 : 0;
+    return args.empty() ? exit_status::kUsage : exit_status::kOk;
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -58,10 +59,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (command == "train") return detail::trainCommand(rest, out, err);
     if (command == "bench") return detail::benchCommand(rest, out, err);
     err << "dodge: unknown command '" << command << "'\n\n" << kUsage;
-    return 2;
+    return exit_status::kUsage;
   } catch (const Error& e) {
     err << "dodge " << command << ": error: " << e.what() << '\n';
-    return 2;
+    return exit_status::of(e);
+  } catch (const std::exception& e) {
+    err << "dodge " << command << ": internal error: " << e.what() << '\n';
+    return exit_status::kInternal;
   }
 }
 

@@ -3,46 +3,54 @@
 #include <chrono>
 #include <cstdio>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "commands.hpp"
+#include "dodge/core/exit_status.hpp"
 #include "dodge/io/plan_json.hpp"
 #include "dodge/io/plan_svg.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/route/stc.hpp"
 #include "dodge/route/waypoints.hpp"
+#include "dodge/planners/registry.hpp"
+#include "planner_options.hpp"
 #include "scenario.hpp"
 
 namespace dodge::cli::detail {
 namespace {
 
+// The command's own spelling of the planners' "threads" option: its default is every core here.
+const std::set<std::string> kOwnOptions{"threads"};
+
 std::string planHelp() {
+  const plan::PlannerRegistry& registry = planners::registry();
   std::string known;
-  for (const auto& n : plan::plannerNames()) known += (known.empty() ? "" : "|") + n;
+  std::string list;
+  for (const auto& p : registry.planners()) {
+    known += (known.empty() ? "" : "|") + p.name;
+    std::string head = "  " + p.name;
+    head.append(head.size() < 24 ? 24 - head.size() : 1, ' ');
+    list += head + p.summary + "\n";
+  }
   return "usage: dodge plan [--map FILE | --terrain RxC:SEED --robots N] [--starts ...] [--planner " + known +
          "]\n"
-         "                  [--policy FILE] [--sample] [--threads T] [--keep-overlap]\n"
-         "                  [--no-balance]\n"
+         "                  [--threads T] [planner options]\n"
          "                  [--out plan.json] [--svg plan.svg] [--routes routes.csv]\n"
          "\n"
          "Partitions the free cells among the robots, builds each robot's Spanning Tree Coverage\n"
          "route and prints the metrics (paper, Table I). Exits 1 if coverage is incomplete.\n"
          "\n"
+         "planners:\n" +
+         list +
+         "\n"
          "options:\n" +
          std::string(kScenarioHelp) +
          "  --planner NAME        " + known + " (default darp)\n"
-         "  --policy FILE         dodge: trained policy (default configs/policy/dodge.policy,\n"
-         "                        or $DODGE_POLICY)\n"
-         "  --sample              dodge: sample actions (seeded by --seed) instead of greedy\n"
-         "  --threads T           dodge: threads per decision (default: every core); the plan\n"
-         "                        does not depend on it\n"
-         "  --keep-overlap        dodge: keep cells the policy claimed twice in every holder\n"
-         "                        (default: each is kept in one subarea where the others stay\n"
-         "                        connected without it)\n"
-         "  --no-balance          dodge: leave the subareas as large as the policy made them\n"
-         "                        (default: border cells move from larger to smaller\n"
-         "                        neighbouring subareas until the sizes are even)\n"
+         "  --threads T           threads per plan, for planners that use them (default: every\n"
+         "                        core); the plan does not depend on it\n" +
+         plannerOptionsHelp(kOwnOptions) +
          "  --out FILE            plan as JSON: metrics, subareas, routes\n"
          "  --svg FILE            picture of obstacles, subareas, starts and routes\n"
          "  --routes FILE         route waypoints in world coordinates as CSV\n"
@@ -63,19 +71,22 @@ void printMetricsTable(std::ostream& out, const std::string& planner, const plan
 }  // namespace
 
 int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
-  const Args args("dodge plan", argv,
-                  {"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--policy", "--threads", "--out", "--svg",
-                   "--routes"},
-                  {"--help", "--sample", "--keep-overlap", "--no-balance"});
+  PlannerFlags flags = plannerFlags(kOwnOptions);
+  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg",
+                       "--routes"});
+  flags.switches.insert("--help");
+  const Args args("dodge plan", argv, flags.valued, flags.switches);
   if (args.has("--help")) {
     out << planHelp();
     return 0;
   }
   const Scenario s = loadScenario(args);
+  const plan::PlannerInfo& info = plannerNamed(args.valueOr("--planner", "darp"), "--planner");
+  plan::OptionValues options = plannerOptionValues(args, info, kOwnOptions);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const plan::PlannerSettings settings{args.valueOr("--policy", ""), args.has("--sample"), args.has("--keep-overlap"),
-                                       !args.has("--no-balance"), static_cast<int>(args.integer("--threads", 1, 1024, cores))};
-  const auto planner = plan::makePlanner(args.valueOr("--planner", "darp"), settings);
+  const long long threads = args.integer("--threads", 1, 1024, cores);
+  if (info.option("threads") != nullptr) options.setInteger("threads", threads);
+  const auto planner = info.make(options);
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -121,7 +132,7 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
     io::writeTextFile(*path, csv.str());
     out << "wrote " << *path << '\n';
   }
-  return record.metrics.full_coverage ? 0 : 1;
+  return record.metrics.full_coverage ? exit_status::kOk : exit_status::kFailed;
 }
 
 }  // namespace dodge::cli::detail

@@ -49,7 +49,7 @@ Scenario loadScenario(const Args& args) {
   Scenario s;
   std::vector<map::RobotStart> starts;
   if (const auto spec_text = args.value("--terrain")) {
-    map::TerrainSpec spec = map::parseTerrainSpec(*spec_text);
+    map::TerrainSpec spec = map::parseTerrainSpec(*spec_text, "--terrain");
     if (!args.has("--starts")) {
       if (robots == 0) throw UsageError("--terrain: needs --robots N or --starts");
       spec.robots = robots;

@@ -43,7 +43,7 @@ int terrainCommand(const std::vector<std::string>& argv, std::ostream& out, std:
   const auto path = args.value("--out");
   if (!spec_text) throw UsageError("dodge terrain: --terrain RxC:SEED is required");
   if (!path) throw UsageError("dodge terrain: --out FILE is required");
-  map::TerrainSpec spec = map::parseTerrainSpec(*spec_text);
+  map::TerrainSpec spec = map::parseTerrainSpec(*spec_text, "--terrain");
   spec.robots = static_cast<int>(args.integer("--robots", 0, 10000, 0));
   spec.resolution = args.positive("--resolution", 0.5);
   const map::Terrain t = map::generateTerrain(spec);

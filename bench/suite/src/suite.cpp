@@ -19,6 +19,7 @@
 #include "dodge/map/terrain.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/episode.hpp"
+#include "dodge/planners/registry.hpp"
 #include "dodge/policy/policy_file.hpp"
 
 namespace dodge::bench {
@@ -37,8 +38,11 @@ double quantile(std::vector<double> v, double q) {
 }
 
 std::filesystem::path policyPath(const Entry& e) {
-  return e.policy.empty() ? policy::defaultPolicyPath() : std::filesystem::path(e.policy);
+  const std::string file = e.options.text("policy").value_or("");
+  return file.empty() ? policy::defaultPolicyPath() : std::filesystem::path(file);
 }
+
+
 
 // One planning job: team size index, entry, run.
 struct Job {
@@ -49,15 +53,23 @@ struct Job {
 
 }  // namespace
 
+Entry ablationVariant(std::string label, const std::filesystem::path& policy_file) {
+  Entry e{std::move(label), "dodge", {}};
+  e.options.setText("policy", policy_file.string());
+  e.options.setSwitch("keep-overlap");
+  e.options.setSwitch("no-balance");
+  return e;
+}
+
 SuiteSpec defaultSpec(const std::string& name) {
-  const std::vector<Entry> planners{{"voronoi", "voronoi", ""}, {"darp", "darp", ""}, {"mfc", "mfc", ""},
-                                    {"awstc", "awstc", ""},     {"dodge", "dodge", ""}};
+  const std::vector<Entry> planners{{"voronoi", "voronoi", {}}, {"darp", "darp", {}}, {"mfc", "mfc", {}},
+                                    {"awstc", "awstc", {}},     {"dodge", "dodge", {}}};
   if (name == "table1") return SuiteSpec{name, 49, 49, {8, 14, 20}, 100, 1, planners, 1, false};
   if (name == "extension") return SuiteSpec{name, 40, 40, {12, 16, 20}, 20, 1, planners, 1, false};
   if (name == "ablation") {
     const std::filesystem::path dir = policy::defaultPolicyPath().parent_path() / "ablation";
     std::vector<Entry> variants;
-    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back({v, "dodge", (dir / (std::string(v) + ".policy")).string(), true, false});
+    for (const char* v : {"full", "apf", "hg", "none"}) variants.push_back(ablationVariant(v, dir / (std::string(v) + ".policy")));
     return SuiteSpec{name, 20, 20, {4}, 20, 1, variants, 1, true};
   }
   throw UsageError("bench: expected table1, extension or ablation, found '" + name + "'");
@@ -65,10 +77,10 @@ SuiteSpec defaultSpec(const std::string& name) {
 
 SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
   if (spec.rows <= 0 || spec.cols <= 0) throw UsageError("bench: map size: expected at least 1x1 cells");
-  if (spec.runs <= 0) throw UsageError("bench: --runs: expected at least 1, found " + std::to_string(spec.runs));
+  if (spec.runs <= 0) throw UsageError("bench: runs: expected at least 1, found " + std::to_string(spec.runs));
   if (spec.entries.empty()) throw UsageError("bench: no planners to compare");
   if (spec.robots.empty()) throw UsageError("bench: no team sizes");
-  if (spec.threads <= 0) throw UsageError("bench: --threads: expected at least 1, found " + std::to_string(spec.threads));
+  if (spec.threads <= 0) throw UsageError("bench: threads: expected at least 1, found " + std::to_string(spec.threads));
 
   std::vector<Job> jobs;
   for (std::size_t t = 0; t < spec.robots.size(); ++t) {
@@ -94,14 +106,14 @@ SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
   int finished = 0;
 
   auto worker = [&] {
-    std::map<int, std::unique_ptr<plan::Planner>> planners;
+    std::map<int, std::unique_ptr<plan::Planner>> built;
     std::map<int, policy::LoadedPolicy> policies;
     try {
       for (std::size_t i = next++; i < jobs.size() && !failed; i = next++) {
         const Job& job = jobs[order[i]];
         const Entry& entry = spec.entries[static_cast<std::size_t>(job.entry)];
-        auto& planner = planners[job.entry];
-        if (!planner) planner = plan::makePlanner(entry.planner, plan::PlannerSettings{entry.policy, false, entry.keep_overlap, entry.balance});
+        auto& planner = built[job.entry];
+        if (!planner) planner = planners::registry().make(entry.planner, entry.options);
         const int robots = spec.robots[job.team];
         const std::uint64_t seed = spec.first_seed + static_cast<std::uint64_t>(job.run);
         const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, seed, robots});
@@ -231,8 +243,8 @@ std::string markdownReport(const SuiteResult& result, const std::vector<Summary>
   // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
   const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
   if (dodge != spec.entries.end()) {
-    md << (dodge->keep_overlap ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
-       << (dodge->balance ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
+    md << (dodge->options.has("keep-overlap") ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
+       << (!dodge->options.has("no-balance") ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
   }
   md << "\n\n";
   if (spec.team_reward) {

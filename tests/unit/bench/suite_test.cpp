@@ -101,7 +101,7 @@ TEST(Suite, AblationScoresEachVariantsTeamReward) {
   spec.runs = 2;
   spec.threads = 2;
   // The shipped policy twice: both columns must score the same.
-  spec.entries = {{"a", "dodge", ""}, {"b", "dodge", ""}};
+  spec.entries = {{"a", "dodge", {}}, {"b", "dodge", {}}};
   const SuiteResult result = runSuite(spec);
   const std::vector<Summary> summary = summarize(result);
   ASSERT_EQ(summary.size(), 2u);
@@ -148,7 +148,7 @@ TEST(Suite, RejectsAnInvalidSpec) {
     runSuite(spec);
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
-    EXPECT_EQ(std::string(e.what()), "bench: --runs: expected at least 1, found 0");
+    EXPECT_EQ(std::string(e.what()), "bench: runs: expected at least 1, found 0");
   }
   EXPECT_THROW(defaultSpec("table2"), UsageError);
 }

@@ -150,7 +150,7 @@ TEST(Cli, ExplicitStartsAreChecked) {
   const Result ok = dodge({"plan", "--terrain", "10x10:1", "--starts", "0,0;9,9", "--planner", "voronoi"});
   EXPECT_EQ(ok.status, 0) << ok.err;
   const Result off = dodge({"plan", "--terrain", "10x10:1", "--starts", "0,0;12,3"});
-  EXPECT_EQ(off.status, 2);
+  EXPECT_EQ(off.status, 1);  // a start off the map is bad input, not a bad command line
   EXPECT_NE(off.err.find("--starts: robot 1"), std::string::npos) << off.err;
   EXPECT_NE(off.err.find("(12, 3)"), std::string::npos) << off.err;
   const Result bad = dodge({"plan", "--starts", "1;2"});
@@ -171,7 +171,7 @@ TEST(Cli, UsageErrorsNameTheOption) {
   EXPECT_EQ(command.status, 2);
   EXPECT_NE(command.err.find("unknown command 'plam'"), std::string::npos);
   const Result missing = dodge({"plan", "--map", "/nonexistent/dir/map.yaml"});
-  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.err.find("/nonexistent/dir/map.yaml"), std::string::npos) << missing.err;
 }
 
@@ -207,13 +207,14 @@ TEST(Cli, BenchErrorsNameTheOption) {
   EXPECT_EQ(name.status, 2);
   EXPECT_NE(name.err.find("bench: expected table1, extension or ablation, found 'table2'"), std::string::npos) << name.err;
   const Result planner = dodge({"bench", "table1", "--planners", "darp,magic"});
-  EXPECT_NE(planner.err.find("--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'"), std::string::npos)
+  EXPECT_EQ(planner.status, 2);
+  EXPECT_NE(planner.err.find("--planners: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'"), std::string::npos)
       << planner.err;
   const Result robots = dodge({"bench", "extension", "--robots", "8,x"});
   EXPECT_NE(robots.err.find("--robots: expected a comma-separated list of team sizes >= 1, found '8,x'"), std::string::npos)
       << robots.err;
   const Result variants = dodge({"bench", "ablation", "--variants", "full=/nonexistent/full.policy"});
-  EXPECT_EQ(variants.status, 2);
+  EXPECT_EQ(variants.status, 1);
   EXPECT_NE(variants.err.find("/nonexistent/full.policy: ablation variant 'full': no such policy file"), std::string::npos)
       << variants.err;
   const Result label = dodge({"bench", "ablation", "--variants", "a b=x.policy"});

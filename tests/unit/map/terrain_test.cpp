@@ -50,23 +50,23 @@ TEST(Terrain, RejectsImpossibleSpecs) {
 }
 
 TEST(Terrain, ParsesSpecAndNamesWhatIsWrong) {
-  const TerrainSpec s = parseTerrainSpec("49x40:7");
+  const TerrainSpec s = parseTerrainSpec("49x40:7", "--terrain");
   EXPECT_EQ(s.rows, 49);
   EXPECT_EQ(s.cols, 40);
   EXPECT_EQ(s.seed, 7U);
   try {
-    parseTerrainSpec("49x4a:7");
+    parseTerrainSpec("49x4a:7", "--terrain");
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("cols: expected a non-negative integer, found '4a'"), std::string::npos) << e.what();
   }
   try {
-    parseTerrainSpec("49-49");
+    parseTerrainSpec("49-49", "--terrain");
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("expected ROWSxCOLS:SEED, found '49-49'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(parseTerrainSpec("0x5:1"), UsageError);
+  EXPECT_THROW(parseTerrainSpec("0x5:1", "--terrain"), UsageError);
 }
 
 }  // namespace

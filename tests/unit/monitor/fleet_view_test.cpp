@@ -18,6 +18,7 @@
 #include "dodge/monitor/terminal_view.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/voronoi_planner.hpp"
 #include "dodge/route/stc.hpp"
 #include "temp_dir.hpp"
 #include "small_mission.hpp"
@@ -59,7 +60,7 @@ struct Fleet {
   Fleet() : mission(smallMission()), hash(config::missionHash(mission)), view(mission, hash) {
     plan::Problem problem{&mission.grid, {}, 1};
     for (const auto& r : mission.robots) problem.starts.push_back(mission.grid.id(r.cell));
-    partition = plan::makePlanner("voronoi")->plan(problem);
+    partition = plan::VoronoiPlanner().plan(problem);
     for (int k = 0; k < kRobots; ++k) plans.push_back(makePlan(k, partition.subareas[static_cast<std::size_t>(k)].cells));
   }
   agent::Plan makePlan(int k, const std::vector<map::CellId>& cells, std::uint32_t epoch = 0,

@@ -120,7 +120,7 @@ TEST(BalanceSubareas, KeepsEveryPromiseOnSeededPlans) {
   for (const char* name : {"voronoi", "mfc"}) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       const map::Terrain t = map::generateTerrain({20, 20, seed, 8});
-      const Partition before = makePlanner(name)->plan({&t.grid, t.starts, seed});
+      const Partition before = testing_support::makeBaseline(name)->plan({&t.grid, t.starts, seed});
       Partition after = before;
       const int moved = balanceSubareas(t.grid, t.starts, after);
       EXPECT_TRUE(isBalanced(t.grid, t.starts, before, after)) << name << " seed " << seed;
@@ -141,7 +141,7 @@ TEST(RunPostPass, TrimmedAndBalancedBeatsTrimmedAlone) {
   for (const char* name : {"mfc", "awstc"}) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       const map::Terrain t = map::generateTerrain({20, 20, seed, 8});
-      const Partition before = makePlanner(name)->plan({&t.grid, t.starts, seed});
+      const Partition before = testing_support::makeBaseline(name)->plan({&t.grid, t.starts, seed});
       Partition trimmed = before;
       const PostPassResult alone = runPostPass(t.grid, t.starts, trimmed, PostPass{true, false});
       EXPECT_EQ(alone.moved, 0);

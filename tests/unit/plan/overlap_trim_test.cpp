@@ -133,7 +133,7 @@ TEST(TrimOverlaps, KeepsEveryPromiseOnOverlappingPlans) {
   for (const char* name : {"mfc", "awstc"}) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       const map::Terrain t = map::generateTerrain({20, 20, seed, 8});
-      const Partition before = makePlanner(name)->plan({&t.grid, t.starts, seed});
+      const Partition before = testing_support::makeBaseline(name)->plan({&t.grid, t.starts, seed});
       Partition after = before;
       const int n = trimOverlaps(t.grid, t.starts, after);
       dropped += n;

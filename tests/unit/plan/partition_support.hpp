@@ -1,16 +1,30 @@
 #pragma once
-// Helpers for the post-pass tests (overlap_trim_test, balance_test).
+// Helpers for the plan tests (overlap_trim_test, balance_test, tree_planners_test).
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
+#include <string_view>
 #include <vector>
 
 #include "dodge/map/cell_graph.hpp"
 #include "dodge/map/map_io.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/registry.hpp"
 
 namespace dodge::plan::testing_support {
+
+// A baseline planner by name, from a registry of the baselines alone (the plan library does not
+// know the learned planner).
+inline std::unique_ptr<Planner> makeBaseline(std::string_view name) {
+  static const PlannerRegistry registry = [] {
+    PlannerRegistry r;
+    registerBaselinePlanners(r);
+    return r;
+  }();
+  return registry.make(name);
+}
 
 // Subareas from cell lists in any order (a Partition's are sorted).
 inline Partition partitionOf(std::vector<std::vector<map::CellId>> cells) {

@@ -11,6 +11,8 @@
 #include "dodge/map/terrain.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/registry.hpp"
+#include "dodge/planners/registry.hpp"
 
 namespace dodge::plan {
 namespace {
@@ -52,7 +54,7 @@ struct PlannerCase {
 class EveryPlanner : public testing::TestWithParam<PlannerCase> {};
 
 TEST_P(EveryPlanner, FullCoverageConnectedSubareasHoldingStarts) {
-  const auto planner = makePlanner(GetParam().name);
+  const auto planner = planners::registry().make(GetParam().name);
   EXPECT_EQ(planner->name(), GetParam().name);
   struct Case {
     int rows, cols, robots;
@@ -78,7 +80,7 @@ TEST_P(EveryPlanner, FullCoverageConnectedSubareasHoldingStarts) {
 }
 
 TEST_P(EveryPlanner, HandlesASingleRobotAndAMapWithWalls) {
-  const auto planner = makePlanner(GetParam().name);
+  const auto planner = planners::registry().make(GetParam().name);
   const bool disjoint = GetParam().disjoint;
   const map::LoadedMap m = map::parseTextMap(
       "0...#....\n"
@@ -101,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
 
 TEST_P(EveryPlanner, RejectsAnInvalidProblem) {
   const map::CellGrid g = map::parseTextMap("..#\n###\n..#\n", "split").grid;
-  EXPECT_THROW(makePlanner(GetParam().name)->plan({&g, {0}, 1}), PlanningError);
+  EXPECT_THROW(planners::registry().make(GetParam().name)->plan({&g, {0}, 1}), PlanningError);
 }
 
 // Voronoi: ties go to the lower robot index. On a 1x5 corridor with robots at both ends the
@@ -109,7 +111,7 @@ TEST_P(EveryPlanner, RejectsAnInvalidProblem) {
 TEST(VoronoiPlanner, TiesGoToTheLowerIndex) {
   const map::CellGrid g = map::parseTextMap(".....\n", "corridor").grid;
   const Problem problem{&g, {4, 0}, 1};
-  const Partition p = makePlanner("voronoi")->plan(problem);
+  const Partition p = planners::registry().make("voronoi")->plan(problem);
   EXPECT_EQ(p.subareas[0].cells, (std::vector<map::CellId>{2, 3, 4}));
   EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{0, 1}));
 }
@@ -133,13 +135,54 @@ TEST(ValidateProblem, NamesEachViolation) {
   EXPECT_EQ(planError({&g, {0, 6}, 1}), "no error");
 }
 
-TEST(MakePlanner, UnknownNameListsTheKnownOnes) {
+TEST(PlannerRegistry, UnknownNameListsTheKnownOnes) {
   try {
-    makePlanner("magic");
+    planners::registry().make("magic");
     FAIL() << "expected UsageError";
   } catch (const UsageError& e) {
-    EXPECT_EQ(std::string(e.what()), "--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'");
+    EXPECT_EQ(std::string(e.what()), "planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'");
   }
+}
+
+TEST(PlannerRegistry, EveryPlannerHasASummaryAndNamesItself) {
+  const auto names = planners::registry().names();
+  EXPECT_EQ(names, (std::vector<std::string>{"voronoi", "darp", "mfc", "awstc", "dodge"}));
+  for (const auto& p : planners::registry().planners()) {
+    EXPECT_FALSE(p.summary.empty()) << p.name;
+    for (const auto& o : p.options) EXPECT_FALSE(o.help.empty()) << p.name << " " << o.name;
+  }
+  EXPECT_NE(planners::registry().at("dodge").option("keep-overlap"), nullptr);
+  EXPECT_EQ(planners::registry().at("darp").option("keep-overlap"), nullptr);
+}
+
+PlannerInfo fixed(std::string name, std::vector<OptionSpec> options = {}) {
+  return {std::move(name), "test", std::move(options), [](const OptionValues&) { return planners::registry().make("voronoi"); }};
+}
+
+TEST(PlannerRegistry, RefusesANameTwiceAndAnOptionOfAnotherKind) {
+  PlannerRegistry r;
+  r.add(fixed("a", {{"level", OptionSpec::Kind::kInteger, "N", {"x"}, 1, 3}}));
+  EXPECT_THROW(r.add(fixed("a")), std::logic_error);
+  EXPECT_THROW(r.add(fixed("b", {{"level", OptionSpec::Kind::kSwitch, "", {"x"}}})), std::logic_error);
+  r.add(fixed("b", {{"level", OptionSpec::Kind::kInteger, "N", {"y"}, 1, 9}, {"fast", OptionSpec::Kind::kSwitch, "", {"z"}}}));
+  ASSERT_EQ(r.allOptions().size(), 2U);
+  EXPECT_EQ(r.allOptions()[0].help, std::vector<std::string>{"x"});  // the first declaration
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(r.find("c"), nullptr);
+}
+
+TEST(OptionValues, KeepsEachKindApart) {
+  OptionValues v;
+  v.setSwitch("fast");
+  v.setText("file", "x.policy");
+  v.setInteger("level", 3);
+  EXPECT_TRUE(v.has("fast"));
+  EXPECT_FALSE(v.has("slow"));
+  EXPECT_EQ(v.text("file"), "x.policy");
+  EXPECT_EQ(v.integer("level"), 3);
+  EXPECT_EQ(v.integer("missing"), std::nullopt);
+  EXPECT_THROW((void)v.text("level"), std::logic_error);
+  EXPECT_THROW((void)v.integer("file"), std::logic_error);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/mfc_planner.hpp"
 #include "dodge/plan/planner.hpp"
+#include "partition_support.hpp"
 
 namespace dodge::plan {
 namespace {
@@ -38,7 +39,7 @@ TEST(MfcPlanner, HandsACutComponentToAnotherRobot) {
   EXPECT_GE(r.components, 1);
   const Metrics m = computeMetrics(g, r.partition);
   EXPECT_TRUE(m.full_coverage);
-  const Metrics voronoi = computeMetrics(g, makePlanner("voronoi")->plan({&g, {0, 1}, 1}));
+  const Metrics voronoi = computeMetrics(g, testing_support::makeBaseline("voronoi")->plan({&g, {0, 1}, 1}));
   EXPECT_EQ(voronoi.max, 4 * 28);
   EXPECT_LE(m.max, 4 * 20);
 }

@@ -9,8 +9,9 @@
 
 namespace dodge::cli {
 
-// args excludes the program name: {"plan", "--planner", "darp"}. Returns the exit status:
-// 0 success, 1 a run that failed its goal (e.g. incomplete coverage), 2 bad usage or input.
+// args excludes the program name: {"plan", "--planner", "darp"}. Returns the exit status of
+// dodge/core/exit_status.hpp: 0 success; 1 bad input, a planning error or a run that failed its
+// goal (e.g. incomplete coverage); 2 a bad command line; 70 an internal error.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Set by main's SIGINT/SIGTERM handler during `dodge train`, which stops cleanly (checkpoint

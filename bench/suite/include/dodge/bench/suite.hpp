@@ -12,6 +12,7 @@
 // the same whatever the number of threads.
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -19,17 +20,20 @@
 
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/registry.hpp"
 
 namespace dodge::bench {
 
 // One column of a comparison: a planner, or for the ablation a dodge policy file.
 struct Entry {
-  std::string label;    // name in tables and charts
-  std::string planner;  // plan::makePlanner name
-  std::string policy;   // dodge: policy file (empty: the default policy)
-  bool keep_overlap = false;  // dodge: the policy's subareas as chosen, no trimOverlaps (the ablation)
-  bool balance = true;        // dodge: balanceSubareas after; false in the ablation
+  std::string label;           // name in tables and charts
+  std::string planner;         // a planners::registry() name
+  plan::OptionValues options;  // what the planner reads (dodge: policy, keep-overlap, no-balance)
 };
+
+// An ablation column: the dodge policy in `policy_file`, compared as trained (neither trimmed nor
+// balanced).
+Entry ablationVariant(std::string label, const std::filesystem::path& policy_file);
 
 struct SuiteSpec {
   std::string name;  // table1, extension, ablation

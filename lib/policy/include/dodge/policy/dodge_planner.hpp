@@ -1,0 +1,50 @@
+#pragma once
+// DODGE: the learned, decentralized planner of Y. Liu, J. Hu, W. Dong, "Decentralized Coverage
+// Path Planning with Reinforcement Learning and Dual Guidance" (Algorithm 1 with the policy of
+// section IV). Robots expand their subareas round by round in id order with the trained policy
+// until the free cells are covered; a cell claimed twice is then kept in one subarea where the
+// others stay connected without it (overlap_trim.hpp), and border cells move from larger to
+// smaller neighbouring subareas (balance.hpp). Each robot could run this itself from
+// the shared choices; here one process plays all of them, which gives the same plan.
+
+#include <filesystem>
+#include <memory>
+
+#include "dodge/plan/balance.hpp"
+#include "dodge/plan/planner.hpp"
+#include "dodge/plan/registry.hpp"
+#include "dodge/policy/episode.hpp"
+#include "dodge/policy/policy_file.hpp"
+
+namespace dodge::policy {
+
+struct DodgeOptions {
+  std::filesystem::path policy;  // empty: defaultPolicyPath()
+  bool sample = false;           // draw actions from the policy (seeded) instead of greedy decoding
+  plan::PostPass post_pass = {}; // trim and balance after the last round
+  int threads = 1;               // for each decision (PolicyNet::setThreads); same plan for any count
+};
+
+class DodgePlanner final : public plan::Planner {
+ public:
+  // Loads and verifies the policy; throws dodge::InputError naming the file when it is bad.
+  explicit DodgePlanner(DodgeOptions options = {});
+
+  std::string_view name() const override { return "dodge"; }
+  // Robot k gets id k (the occupancy slot); throws PlanningError beyond the policy's C_l robots.
+  // Subareas are connected and hold their starts. The policy may claim a cell twice; the post
+  // pass (balance.hpp) then keeps it in one holder where it can and evens out the sizes, as
+  // options.post_pass says.
+  plan::Partition plan(const plan::Problem& problem) const override;
+
+  const LoadedPolicy& policy() const { return policy_; }
+
+ private:
+  DodgeOptions options_;
+  LoadedPolicy policy_;
+};
+
+// Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance.
+void registerDodgePlanner(plan::PlannerRegistry& registry);
+
+}  // namespace dodge::policy

@@ -1,0 +1,66 @@
+#include "dodge/policy/dodge_planner.hpp"
+
+#include <numeric>
+
+#include "dodge/core/error.hpp"
+
+namespace dodge::policy {
+
+DodgePlanner::DodgePlanner(DodgeOptions options)
+    : options_(std::move(options)), policy_(loadPolicy(options_.policy.empty() ? defaultPolicyPath() : options_.policy)) {
+  if (options_.threads < 1) throw UsageError("threads: expected at least 1, found " + std::to_string(options_.threads));
+}
+
+plan::Partition DodgePlanner::plan(const plan::Problem& problem) const {
+  // CoverageEnv's constructor runs validateProblem (the rest of the checks) on the grid.
+  if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
+  const int m = static_cast<int>(problem.starts.size());
+  if (m > policy_.config.max_robots) {
+    throw PlanningError("plan: robots: the policy " + policy_.source + " handles at most " +
+                        std::to_string(policy_.config.max_robots) + " robots (C_l), found " + std::to_string(m));
+  }
+  std::vector<int> ids(static_cast<std::size_t>(m));
+  std::iota(ids.begin(), ids.end(), 0);
+  CoverageEnv env(*problem.grid, problem.starts, ids, policy_.config.envConfig(false));
+  EpisodeRunner<float> runner(policy_.config);
+  runner.net().setThreads(options_.threads);
+  Rng rng(problem.seed);
+  runner.play(policy_.params, env, options_.sample ? Decoding::kSample : Decoding::kGreedy, &rng, false);
+  plan::Partition partition = env.partition();
+  plan::runPostPass(*problem.grid, problem.starts, partition, options_.post_pass);
+  return partition;
+}
+
+void registerDodgePlanner(plan::PlannerRegistry& registry) {
+  using Kind = plan::OptionSpec::Kind;
+  plan::PlannerInfo info;
+  info.name = "dodge";
+  info.summary = "DODGE: the learned policy, robots expanding their subareas round by round";
+  info.options = {
+      {"policy", Kind::kText, "FILE", {"trained policy (default configs/policy/dodge.policy,", "or $DODGE_POLICY)"}},
+      {"sample", Kind::kSwitch, "", {"sample actions (seeded by the plan's seed) instead of greedy"}},
+      {"threads", Kind::kInteger, "T", {"threads per decision (default 1); the plan does not", "depend on it"}, 1, 1024},
+      {"keep-overlap",
+       Kind::kSwitch,
+       "",
+       {"keep cells the policy claimed twice in every holder", "(default: each is kept in one subarea where the others stay",
+        "connected without it)"}},
+      {"no-balance",
+       Kind::kSwitch,
+       "",
+       {"leave the subareas as large as the policy made them", "(default: border cells move from larger to smaller",
+        "neighbouring subareas until the sizes are even)"}},
+  };
+  info.make = [](const plan::OptionValues& values) {
+    DodgeOptions o;
+    o.policy = values.text("policy").value_or("");
+    o.sample = values.has("sample");
+    o.post_pass.trim = !values.has("keep-overlap");
+    o.post_pass.balance = !values.has("no-balance");
+    o.threads = static_cast<int>(values.integer("threads").value_or(1));
+    return std::make_unique<DodgePlanner>(std::move(o));
+  };
+  registry.add(std::move(info));
+}
+
+}  // namespace dodge::policy
