@@ -3,9 +3,12 @@
 add_library(dodge_agent_core
   src/choice_policy.cpp
   src/executor.cpp
+  src/failure_detector.cpp
   src/memory_transport.cpp
+  src/plan_recorder.cpp
   src/protocol.cpp
   src/replan.cpp
+  src/replan_coordinator.cpp
   src/robot.cpp
 )
 add_library(dodge::agent_core ALIAS dodge_agent_core)

@@ -2,16 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
+#include <utility>
 
 namespace dodge::agent {
 
 Executor::Executor(const config::Mission& mission, std::uint64_t mission_hash, std::uint32_t epoch, int robot_id,
-                   std::vector<map::CellId> subarea, map::CellId start, std::uint64_t replica_digest)
-    : mission_(&mission) {
-  std::sort(subarea.begin(), subarea.end());
-  route_ = route::buildStcRoute(mission.grid, subarea, start);
+                   std::vector<map::CellId> subarea, route::Route route, std::uint64_t replica_digest)
+    : mission_(&mission), route_(std::move(route)) {
   plan_.mission_hash = mission_hash;
   plan_.epoch = epoch;
   plan_.robot_id = static_cast<std::uint32_t>(robot_id);

@@ -52,7 +52,10 @@ void MemoryBus::attach(int k, Protocol& protocol) {
 }
 
 void MemoryBus::attach(int k, Robot& robot) {
-  attach(k, [r = &robot](const Message& message, Clock::time_point now) { r->receive(message, now); });
+  // Plans are the monitor's business (robot.hpp): a robot is not handed them.
+  attach(k, [r = &robot](const Message& message, Clock::time_point now) {
+    if (!std::holds_alternative<Plan>(message)) r->receive(message, now);
+  });
 }
 
 void MemoryBus::attach(int k, Handler handler) { receivers_.at(static_cast<std::size_t>(k)) = std::move(handler); }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dodge/map/cell_graph.hpp"
+
 namespace dodge::agent {
 
 namespace {
@@ -15,8 +17,6 @@ int missionIndex(const config::Mission& mission, std::uint32_t id) {
   if (k < 0) throw std::invalid_argument("replan: robot " + std::to_string(id) + " is not in the mission");
   return k;
 }
-
-constexpr int kDirs[4][2] = {{-1, 0}, {0, 1}, {1, 0}, {0, -1}};
 
 }  // namespace
 
@@ -47,7 +47,7 @@ void FleetLedger::recordPlan(const EpochProblem& problem, const std::vector<std:
     a.epoch = problem.epoch;
     a.subarea = subareas[k];
     std::sort(a.subarea.begin(), a.subarea.end());
-    a.route = route::buildStcRoute(mission_->grid, a.subarea, problem.starts[k]).waypoints;
+    a.route = route::buildStcRoute(mission_->grid, a.subarea, problem.starts[k]);
   }
 }
 
@@ -63,15 +63,13 @@ void FleetLedger::markCovered(const std::vector<map::MiniCell>& route, std::uint
 }
 
 std::vector<int> FleetLedger::neighboursOf(const std::vector<int>& dead) const {
-  const map::CellGrid& g = mission_->grid;
-  std::vector<std::uint8_t> near(static_cast<std::size_t>(g.size()), 0);  // dead cells and their neighbours
+  const map::CellGraph graph(mission_->grid);
+  std::vector<std::uint8_t> near(static_cast<std::size_t>(graph.size()), 0);  // dead cells and their neighbours
   for (const int d : dead) {
     for (const map::CellId c : assignments_[static_cast<std::size_t>(d)].subarea) {
       near[static_cast<std::size_t>(c)] = 1;
-      const map::Cell cell = g.cell(c);
-      for (const auto& dir : kDirs) {
-        const map::Cell n{cell.row + dir[0], cell.col + dir[1]};
-        if (g.inside(n)) near[static_cast<std::size_t>(g.id(n))] = 1;
+      for (const map::CellId n : graph.neighbours(c)) {
+        if (n != map::kNoCell) near[static_cast<std::size_t>(n)] = 1;
       }
     }
   }
@@ -85,153 +83,154 @@ std::vector<int> FleetLedger::neighboursOf(const std::vector<int>& dead) const {
   return out;
 }
 
+namespace {
+
+// The shortest path over the free cells of `graph` from the cells of piece `lost` to a cell of
+// a reached piece, ending there; empty when there is none.
+std::vector<map::CellId> bridge(const map::CellGraph& graph, const std::vector<int>& piece,
+                                const std::vector<std::uint8_t>& reached_piece, int lost) {
+  const auto n = static_cast<std::size_t>(graph.size());
+  std::vector<map::CellId> from(n, -2);
+  std::deque<map::CellId> queue;
+  for (map::CellId c = 0; c < graph.size(); ++c) {
+    if (piece[static_cast<std::size_t>(c)] == lost) {
+      from[static_cast<std::size_t>(c)] = -1;
+      queue.push_back(c);
+    }
+  }
+  while (!queue.empty()) {
+    const map::CellId c = queue.front();
+    queue.pop_front();
+    for (const map::CellId nb : graph.neighbours(c)) {
+      if (nb == map::kNoCell || from[static_cast<std::size_t>(nb)] != -2) continue;
+      from[static_cast<std::size_t>(nb)] = c;
+      const int p = piece[static_cast<std::size_t>(nb)];
+      if (p >= 0 && reached_piece[static_cast<std::size_t>(p)]) {
+        std::vector<map::CellId> path;
+        for (map::CellId at = nb; at >= 0; at = from[static_cast<std::size_t>(at)]) path.push_back(at);
+        return path;
+      }
+      queue.push_back(nb);
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 std::shared_ptr<const map::CellGrid> FleetLedger::regionGrid(std::vector<std::uint8_t> in_region,
                                                              const std::vector<map::CellId>& starts) const {
   const map::CellGrid& g = mission_->grid;
+  const map::CellGraph graph(g);
   const auto n = static_cast<std::size_t>(g.size());
   for (const map::CellId s : starts) in_region[static_cast<std::size_t>(s)] = 1;
-  // Label the region's pieces; pieces holding a start are "reached".
+  // Label the region's pieces (its cells are free cells of the map); pieces holding a start are
+  // "reached"; join the first lost one to a reached one, until none is lost.
+  std::vector<int> piece;
   while (true) {
-    std::vector<int> piece(n, -1);
-    std::vector<std::uint8_t> reached_piece;
-    std::deque<map::CellId> queue;
-    int pieces = 0;
-    for (map::CellId c = 0; c < g.size(); ++c) {
-      if (!in_region[static_cast<std::size_t>(c)] || piece[static_cast<std::size_t>(c)] >= 0) continue;
-      piece[static_cast<std::size_t>(c)] = pieces;
-      queue.assign(1, c);
-      while (!queue.empty()) {
-        const map::Cell cell = g.cell(queue.front());
-        queue.pop_front();
-        for (const auto& dir : kDirs) {
-          const map::Cell nb{cell.row + dir[0], cell.col + dir[1]};
-          if (!g.inside(nb)) continue;
-          const auto id = static_cast<std::size_t>(g.id(nb));
-          if (in_region[id] && piece[id] < 0) {
-            piece[id] = pieces;
-            queue.push_back(g.id(nb));
-          }
-        }
-      }
-      ++pieces;
-    }
-    reached_piece.assign(static_cast<std::size_t>(pieces), 0);
+    const int pieces = graph.components(in_region, piece);
+    std::vector<std::uint8_t> reached_piece(static_cast<std::size_t>(pieces), 0);
     for (const map::CellId s : starts) reached_piece[static_cast<std::size_t>(piece[static_cast<std::size_t>(s)])] = 1;
     int lost = -1;
     for (int p = 0; p < pieces && lost < 0; ++p) {
       if (!reached_piece[static_cast<std::size_t>(p)]) lost = p;
     }
     if (lost < 0) break;
-    // Shortest path over the map's free cells from the lost piece to any reached piece.
-    std::vector<map::CellId> from(n, -2);
-    queue.clear();
-    for (map::CellId c = 0; c < g.size(); ++c) {
-      if (piece[static_cast<std::size_t>(c)] == lost) {
-        from[static_cast<std::size_t>(c)] = -1;
-        queue.push_back(c);
-      }
-    }
-    map::CellId hit = -1;
-    while (!queue.empty() && hit < 0) {
-      const map::CellId c = queue.front();
-      queue.pop_front();
-      const map::Cell cell = g.cell(c);
-      for (const auto& dir : kDirs) {
-        const map::Cell nb{cell.row + dir[0], cell.col + dir[1]};
-        if (!g.inside(nb) || !g.isFree(g.id(nb))) continue;
-        const auto id = static_cast<std::size_t>(g.id(nb));
-        if (from[id] != -2) continue;
-        from[id] = c;
-        if (piece[id] >= 0 && reached_piece[static_cast<std::size_t>(piece[id])]) {
-          hit = g.id(nb);
-          break;
-        }
-        queue.push_back(g.id(nb));
-      }
-    }
-    if (hit < 0) throw std::invalid_argument("replan: freed cells that no participant can reach");
-    for (map::CellId c = hit; c >= 0; c = from[static_cast<std::size_t>(c)]) in_region[static_cast<std::size_t>(c)] = 1;
+    const std::vector<map::CellId> path = bridge(graph, piece, reached_piece, lost);
+    if (path.empty()) throw std::invalid_argument("replan: freed cells that no participant can reach");
+    for (const map::CellId c : path) in_region[static_cast<std::size_t>(c)] = 1;
   }
   std::vector<std::uint8_t> blocked(n);
   for (std::size_t c = 0; c < n; ++c) blocked[c] = in_region[c] ? 0 : 1;
   return std::make_shared<const map::CellGrid>(g.rows(), g.cols(), std::move(blocked), g.geometry());
 }
 
-EpochProblem FleetLedger::applyCommit(const ReplanCommit& commit, const EpochProblem& latest,
-                                      const std::vector<std::pair<int, int>>& latest_log) {
-  const map::CellGrid& g = mission_->grid;
-  const auto n = static_cast<std::size_t>(g.size());
-  std::vector<int> dead;
-  for (const auto id : commit.dead_ids) dead.push_back(missionIndex(*mission_, id));
+void FleetLedger::freeCells(const std::vector<int>& dead, const std::vector<std::uint8_t>& participant, bool execution,
+                            std::vector<std::uint8_t>& region) const {
   const auto isDead = [&](int index) { return std::find(dead.begin(), dead.end(), index) != dead.end(); };
-  for (std::size_t k = 0; k < dead.size() && k < commit.dead_progress.size(); ++k) {
-    markCovered(assignments_[static_cast<std::size_t>(dead[k])].route, commit.dead_progress[k]);
-  }
-
-  EpochProblem next;
-  next.epoch = commit.epoch;
-  std::vector<std::uint8_t> region(n, 0);
-  std::vector<std::uint8_t> participant(assignments_.size(), 0);
-  if (commit.execution) {
-    for (std::size_t k = 0; k < commit.participant_ids.size(); ++k) {
-      const int p = missionIndex(*mission_, commit.participant_ids[k]);
-      participant[static_cast<std::size_t>(p)] = 1;
-      markCovered(assignments_[static_cast<std::size_t>(p)].route, commit.cuts.at(k));
-    }
-  } else {
-    for (const int id : latest.ids) {
-      const int index = missionIndex(*mission_, static_cast<std::uint32_t>(id));
-      if (!isDead(index)) participant[static_cast<std::size_t>(index)] = 1;
-    }
-    for (map::CellId c = 0; c < latest.grid->size(); ++c) region[static_cast<std::size_t>(c)] = latest.grid->isFree(c) ? 1 : 0;
-  }
-  // Freed: the uncovered cells of participants (execution kind) and of the dead, except cells a
-  // robot that goes on driving holds.
-  std::vector<std::uint8_t> kept(n, 0);
+  std::vector<std::uint8_t> kept(covered_.size(), 0);
   for (int r = 0; r < robots(); ++r) {
     if (isDead(r) || participant[static_cast<std::size_t>(r)]) continue;
     for (const map::CellId c : assignments_[static_cast<std::size_t>(r)].subarea) kept[static_cast<std::size_t>(c)] = 1;
   }
   for (int r = 0; r < robots(); ++r) {
-    const bool freed = isDead(r) || (commit.execution && participant[static_cast<std::size_t>(r)]);
+    const bool freed = isDead(r) || (execution && participant[static_cast<std::size_t>(r)]);
     if (!freed) continue;
     for (const map::CellId c : assignments_[static_cast<std::size_t>(r)].subarea) {
       if (!covered_[static_cast<std::size_t>(c)] && !kept[static_cast<std::size_t>(c)]) region[static_cast<std::size_t>(c)] = 1;
     }
   }
+}
+
+void FleetLedger::placeParticipants(const ReplanCommit& commit, EpochProblem& next) const {
+  const int cols = mission_->grid.cols();
+  std::vector<map::CellId> used;
+  for (std::size_t k = 0; k < commit.participant_ids.size(); ++k) {
+    const auto& route = assignments_[static_cast<std::size_t>(missionIndex(*mission_, commit.participant_ids[k]))].route.waypoints;
+    // Where it stopped; two robots on one cell: the later one takes the last cell before it on its route.
+    std::uint32_t steps = std::max<std::uint32_t>(commit.cuts[k], 1);
+    map::CellId at = cellAfter(route, steps, cols);
+    while (std::find(used.begin(), used.end(), at) != used.end() && steps > 1) at = cellAfter(route, --steps, cols);
+    for (std::uint32_t s = commit.cuts[k]; std::find(used.begin(), used.end(), at) != used.end() && s < route.size();)
+      at = cellAfter(route, ++s, cols);
+    used.push_back(at);
+    next.ids.push_back(static_cast<int>(commit.participant_ids[k]));
+    next.starts.push_back(at);
+  }
+  next.claims.resize(next.ids.size());
+}
+
+void FleetLedger::keepChoices(const ReplanCommit& commit, const std::vector<int>& dead, const EpochProblem& latest,
+                              const std::vector<std::pair<int, int>>& latest_log, EpochProblem& next) const {
+  std::vector<int> latest_to_next(latest.ids.size(), -1);
+  for (std::size_t k = 0; k < latest.ids.size(); ++k) {
+    const int index = missionIndex(*mission_, static_cast<std::uint32_t>(latest.ids[k]));
+    if (std::find(dead.begin(), dead.end(), index) != dead.end()) continue;
+    latest_to_next[k] = static_cast<int>(next.ids.size());
+    next.ids.push_back(latest.ids[k]);
+    next.starts.push_back(latest.starts[k]);
+    next.claims.push_back(latest.claims[k]);
+  }
+  const auto keep = std::min<std::size_t>(commit.keep_turns, latest_log.size());
+  for (std::size_t t = 0; t < keep; ++t) {
+    const auto [robot, cell] = latest_log[t];
+    const int to = latest_to_next[static_cast<std::size_t>(robot)];
+    if (to >= 0 && cell >= 0) next.claims[static_cast<std::size_t>(to)].push_back(cell);
+  }
+}
+
+EpochProblem FleetLedger::applyCommit(const ReplanCommit& commit, const EpochProblem& latest,
+                                      const std::vector<std::pair<int, int>>& latest_log) {
+  std::vector<int> dead;
+  for (const auto id : commit.dead_ids) dead.push_back(missionIndex(*mission_, id));
+  for (std::size_t k = 0; k < dead.size() && k < commit.dead_progress.size(); ++k) {
+    markCovered(assignments_[static_cast<std::size_t>(dead[k])].route.waypoints, commit.dead_progress[k]);
+  }
+  // Who re-plans, and (planning kind) the latest epoch's cells, which it goes on planning.
+  std::vector<std::uint8_t> region(static_cast<std::size_t>(mission_->grid.size()), 0);
+  std::vector<std::uint8_t> participant(assignments_.size(), 0);
+  if (commit.execution) {
+    for (std::size_t k = 0; k < commit.participant_ids.size(); ++k) {
+      const int p = missionIndex(*mission_, commit.participant_ids[k]);
+      participant[static_cast<std::size_t>(p)] = 1;
+      markCovered(assignments_[static_cast<std::size_t>(p)].route.waypoints, commit.cuts.at(k));
+    }
+  } else {
+    for (const int id : latest.ids) {
+      const int index = missionIndex(*mission_, static_cast<std::uint32_t>(id));
+      if (std::find(dead.begin(), dead.end(), index) == dead.end()) participant[static_cast<std::size_t>(index)] = 1;
+    }
+    for (map::CellId c = 0; c < latest.grid->size(); ++c) region[static_cast<std::size_t>(c)] = latest.grid->isFree(c) ? 1 : 0;
+  }
+  freeCells(dead, participant, commit.execution, region);
   for (const int d : dead) assignments_[static_cast<std::size_t>(d)].subarea.clear();
 
-  // Participants in id order with their starts (and, planning kind, the kept choices).
+  EpochProblem next;
+  next.epoch = commit.epoch;
   if (commit.execution) {
-    std::vector<map::CellId> used;
-    for (std::size_t k = 0; k < commit.participant_ids.size(); ++k) {
-      const auto& a = assignments_[static_cast<std::size_t>(missionIndex(*mission_, commit.participant_ids[k]))];
-      // Where it stopped; two robots on one cell: the later one takes the last cell before it on its route.
-      std::uint32_t steps = std::max<std::uint32_t>(commit.cuts[k], 1);
-      map::CellId at = cellAfter(a.route, steps, g.cols());
-      while (std::find(used.begin(), used.end(), at) != used.end() && steps > 1) at = cellAfter(a.route, --steps, g.cols());
-      for (std::uint32_t s = commit.cuts[k]; std::find(used.begin(), used.end(), at) != used.end() && s < a.route.size();)
-        at = cellAfter(a.route, ++s, g.cols());
-      used.push_back(at);
-      next.ids.push_back(static_cast<int>(commit.participant_ids[k]));
-      next.starts.push_back(at);
-    }
-    next.claims.resize(next.ids.size());
+    placeParticipants(commit, next);
   } else {
-    std::vector<int> latest_to_next(latest.ids.size(), -1);
-    for (std::size_t k = 0; k < latest.ids.size(); ++k) {
-      if (isDead(missionIndex(*mission_, static_cast<std::uint32_t>(latest.ids[k])))) continue;
-      latest_to_next[k] = static_cast<int>(next.ids.size());
-      next.ids.push_back(latest.ids[k]);
-      next.starts.push_back(latest.starts[k]);
-      next.claims.push_back(latest.claims[k]);
-    }
-    const auto keep = std::min<std::size_t>(commit.keep_turns, latest_log.size());
-    for (std::size_t t = 0; t < keep; ++t) {
-      const auto [robot, cell] = latest_log[t];
-      const int to = latest_to_next[static_cast<std::size_t>(robot)];
-      if (to >= 0 && cell >= 0) next.claims[static_cast<std::size_t>(to)].push_back(cell);
-    }
+    keepChoices(commit, dead, latest, latest_log, next);
   }
   next.grid = regionGrid(std::move(region), next.starts);
   return next;

@@ -12,6 +12,7 @@
 #include "dodge/agent/memory_transport.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/plan/balance.hpp"
+#include "dodge/route/stc.hpp"
 
 namespace dodge::agent {
 namespace {
@@ -167,7 +168,8 @@ TEST(Executor, DrivesAtTheMissionsSpeedFromTheStart) {
   for (map::CellId c = 0; c < mission.grid.size(); ++c) {
     if (mission.grid.isFree(c)) cells.push_back(c);
   }
-  Executor ex(mission, 9, 0, mission.robots[0].id, cells, mission.grid.id(mission.robots[0].cell), 77);
+  Executor ex(mission, 9, 0, mission.robots[0].id, cells,
+              route::buildStcRoute(mission.grid, cells, mission.grid.id(mission.robots[0].cell)), 77);
   MemoryBus bus(2);
   std::vector<Progress> seen;
   bus.attach(1, [&](const Message& m, Clock::time_point) {

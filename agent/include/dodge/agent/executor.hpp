@@ -19,12 +19,11 @@ namespace dodge::agent {
 
 class Executor {
  public:
-  // Builds the route through `subarea` (this robot's cells of the final replica) from `start`
-  // (its start cell in the mission, or where it stood when re-planning began). `mission` must outlive the executor. Throws std::invalid_argument when
-  // the subarea is not a connected set of free cells holding the start (a replica that the
-  // environment's rules built always is).
+  // Drives `route`, the STC route through `subarea` (ascending: this robot's cells of the final
+  // replica) as the fleet's ledger built it (replan.hpp), from its start cell in the mission or
+  // where it stood when re-planning began. `mission` must outlive the executor.
   Executor(const config::Mission& mission, std::uint64_t mission_hash, std::uint32_t epoch, int robot_id,
-           std::vector<map::CellId> subarea, map::CellId start, std::uint64_t replica_digest);
+           std::vector<map::CellId> subarea, route::Route route, std::uint64_t replica_digest);
 
   const Plan& plan() const { return plan_; }
   const route::Route& route() const { return route_; }

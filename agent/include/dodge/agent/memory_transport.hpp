@@ -40,7 +40,8 @@ class MemoryBus {
   // Endpoint k's transport, to construct robot k's protocol with.
   Transport& endpoint(int k);
   // Who receives what is queued for endpoint k; an endpoint without one discards its messages.
-  // A protocol gets heartbeats, choices and digests (Plan and Progress are not its business).
+  // A protocol gets heartbeats, choices and digests (Plan and Progress are not its business), a
+  // robot everything but Plan.
   void attach(int k, Protocol& protocol);
   void attach(int k, Robot& robot);
   void attach(int k, Handler handler);

@@ -6,13 +6,14 @@
 // planned with the same rounds as epoch 0 (protocol.hpp) by its participants only; robots that
 // do not take part keep driving their routes.
 //
-// Detection (robot.hpp). A peer is dead when no heartbeat came for timing.dead_after_ms, when it
+// Detection (failure_detector.hpp). A peer is dead when no heartbeat came for timing.dead_after_ms, when it
 // announces that it leaves (SIGTERM), or when it shows up with another incarnation after planning
 // began (a restarted process has lost its state). Dead stays dead for the mission: a dead
 // robot's later messages are ignored, and a robot that finds itself in a dead set (a slow robot
 // declared dead, or a restarted one reading the commit history) takes no cells and stops.
 //
-// Agreement, in three steps; D is a robot's dead set, which only grows:
+// Agreement, in three steps (steps 1 and 2: replan_coordinator.hpp; step 3: FleetLedger); D is
+// a robot's dead set, which only grows:
 //  1. Ack. A robot whose D grows (its own detection, or a dead set in any ack or commit it
 //     receives: sets are merged) stops driving and publishes ReplanAck for epoch E + 1 (E = the
 //     latest committed epoch) with D and its cut: where it stopped on its route, whether it had
@@ -85,7 +86,7 @@ class FleetLedger {
   struct Assignment {
     std::uint32_t epoch = 0;             // the epoch that gave it
     std::vector<map::CellId> subarea;    // ascending; empty before the first plan and once dead and re-planned
-    std::vector<map::MiniCell> route;    // its STC route through `subarea`
+    route::Route route;                  // its STC route through `subarea`, built once here
   };
   int robots() const { return static_cast<int>(assignments_.size()); }
   const Assignment& assignment(int index) const { return assignments_.at(static_cast<std::size_t>(index)); }
@@ -95,7 +96,7 @@ class FleetLedger {
   // holds them): records them and builds every participant's route.
   void recordPlan(const EpochProblem& problem, const std::vector<std::vector<map::CellId>>& subareas);
 
-  // Applies `commit` (already checked by the robot) and returns the problem of its epoch.
+  // Applies `commit` (already checked by the coordinator) and returns the problem of its epoch.
   // `latest` is the latest committed epoch's problem, `latest_log` its applied turns (robot
   // index in that epoch's order of turns, and the cell or -1 for lazy), for the planning kind.
   EpochProblem applyCommit(const ReplanCommit& commit, const EpochProblem& latest,
@@ -107,6 +108,15 @@ class FleetLedger {
 
  private:
   void markCovered(const std::vector<map::MiniCell>& route, std::uint32_t steps);
+  // Marks the cells to re-plan in `region` (per cell): the uncovered cells of the dead and, in
+  // an execution re-plan, of the participants, except cells a robot that goes on driving holds.
+  void freeCells(const std::vector<int>& dead, const std::vector<std::uint8_t>& participant, bool execution,
+                 std::vector<std::uint8_t>& region) const;
+  // The participants of an execution re-plan in commit order, each starting where it stopped.
+  void placeParticipants(const ReplanCommit& commit, EpochProblem& next) const;
+  // The survivors of a planning re-plan with their starts, claims and the kept turns.
+  void keepChoices(const ReplanCommit& commit, const std::vector<int>& dead, const EpochProblem& latest,
+                   const std::vector<std::pair<int, int>>& latest_log, EpochProblem& next) const;
   // The grid whose free cells are `cells` plus bridges joining every piece to a start.
   std::shared_ptr<const map::CellGrid> regionGrid(std::vector<std::uint8_t> in_region,
                                                   const std::vector<map::CellId>& starts) const;

@@ -1,11 +1,11 @@
 #pragma once
-// One robot of the fleet, whole: the planning protocol (protocol.hpp), the execution of its route
-// (executor.hpp), dead-peer detection and re-planning after deaths (replan.hpp), fed with
-// messages and time by its owner (the daemon's DDS loop, or an in-memory bus in tests), from one
-// thread. Phases:
-//   joining -> planning -> executing (driving its STC route) -> finished (route driven),
-// with replanning (stopped, waiting for a commit, or planning a later epoch) whenever a peer
-// dies, and dead when the fleet has declared this robot dead (it takes no cells and stops).
+// One robot of the fleet, wired together from its parts and fed with messages and time by its
+// owner (the daemon's DDS loop, or an in-memory bus in tests), from one thread:
+//   Protocol           the planning rounds (protocol.hpp)
+//   FailureDetector    dead peers (failure_detector.hpp)
+//   ReplanCoordinator  the re-planning agreement after deaths (replan_coordinator.hpp)
+//   PlanRecorder       each epoch's plan into the fleet's ledger (plan_recorder.hpp)
+//   Executor           driving this robot's STC route (executor.hpp)
 // A finished robot keeps beating "done" until every peer is done, has left or has fallen
 // silent (fleetSettled), so that a peer still applying the last choices gets them reliably
 // before this robot's writers go away, and so that it can take part in a late re-plan.
@@ -15,31 +15,51 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "dodge/agent/choice_policy.hpp"
 #include "dodge/agent/executor.hpp"
+#include "dodge/agent/failure_detector.hpp"
 #include "dodge/agent/messages.hpp"
+#include "dodge/agent/plan_recorder.hpp"
 #include "dodge/agent/protocol.hpp"
 #include "dodge/agent/replan.hpp"
+#include "dodge/agent/replan_coordinator.hpp"
 #include "dodge/agent/transport.hpp"
 #include "dodge/config/mission.hpp"
 
 namespace dodge::agent {
 
+// A robot's phase, changed only by the transitions below (as nav2's lifecycle nodes are):
+//   joining --fleet_heard--> planning --route_started--> executing --route_driven--> finished
+//   any but dead --replan--> replanning (acked a death, or takes part in a re-planned epoch)
+//   replanning --route_started--> executing (this robot's route of the re-planned epoch)
+//   replanning --resumed--> executing or finished (a commit it takes no part in)
+//   any --declared_dead--> dead (the fleet holds it dead: it takes no cells and stops)
 enum class RobotPhase { joining, planning, executing, finished, replanning, dead };
+enum class RobotTransition { fleet_heard, route_started, route_driven, replan, resumed, declared_dead };
 std::string_view toString(RobotPhase phase);
+std::string_view toString(RobotTransition transition);
 
-class Robot {
+// The phase after `transition` from `from`, where `route_done` says whether the route being
+// driven is driven to its end and `has_route` whether there is one; nothing when `transition`
+// does not apply in `from`.
+std::optional<RobotPhase> nextPhase(RobotPhase from, RobotTransition transition, bool has_route, bool route_done);
+
+class Robot final : private LocalRobot {
  public:
   // As Protocol's constructor (same throws); `mission` and `transport` must outlive the robot.
   // `make_chooser` makes this robot's choice policy for each re-planning epoch it takes part in;
   // without one, re-planning uses FirstCandidateChooser (tests).
   Robot(const config::Mission& mission, std::uint64_t mission_hash, int my_id, std::uint64_t incarnation,
         std::unique_ptr<ChoicePolicy> chooser, Transport& transport, ChooserFactory make_chooser = {});
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
 
-  // Hands a received message to the part that handles it.
+  // Hands a received message to the part that handles it. Plans are the monitor's business:
+  // a robot's owner need not deliver them, and they change nothing here.
   void receive(const Message& message, Clock::time_point now);
   // Heartbeats, dead-peer detection, this robot's turns, and once planned: the route built,
   // Plan published, driving.
@@ -49,9 +69,10 @@ class Robot {
   // Where the log lines go.
   void setLogSink(std::function<void(std::string_view)> sink);
 
-  RobotPhase phase() const;
+  RobotPhase phase() const { return phase_; }
   const Protocol& protocol() const { return protocol_; }
   const FleetLedger& ledger() const { return ledger_; }
+  const ReplanCoordinator& coordinator() const { return coordinator_; }
   // The route being driven and its progress, once this robot has planned.
   const Executor* executor() const { return executor_ ? &*executor_ : nullptr; }
   // When planning of epoch 0 started (every robot heard) and ended (full coverage on the replica).
@@ -61,27 +82,32 @@ class Robot {
   // timing.dead_after_ms, and no re-plan is under way: nobody needs this robot any more.
   bool fleetSettled(Clock::time_point now) const;
   // Mission indices of the robots this robot holds dead, and the latest committed epoch.
-  const std::vector<int>& deadRobots() const { return dead_; }
-  std::uint32_t committedEpoch() const { return committed_epoch_; }
+  const std::vector<int>& deadRobots() const { return coordinator_.dead(); }
+  std::uint32_t committedEpoch() const { return coordinator_.committedEpoch(); }
   // When this robot declared each dead robot dead (by mission index), for latency reports.
-  const std::map<int, Clock::time_point>& declaredAt() const { return declared_at_; }
+  const std::map<int, Clock::time_point>& declaredAt() const { return coordinator_.declaredAt(); }
 
  private:
-  void stamp(Clock::time_point now);
+  // What a message or tick may have ended: joining (planning begins), an epoch's planning (its
+  // plan recorded, this robot's route started).
+  void afterProtocolStep(Clock::time_point now);
   void onHeartbeat(const Heartbeat& message, Clock::time_point now);
-  void onProgress(const Progress& message);
-  void onAck(const ReplanAck& message, Clock::time_point now);
-  void onCommit(const ReplanCommit& message, Clock::time_point now);
-  // Adds mission indices to the dead set; true when it grew.
-  bool addDead(const std::vector<int>& indices, Clock::time_point now, const char* why);
-  bool isDead(int index) const;
-  std::vector<std::uint32_t> deadIds() const;
-  // Whether the dead set holds a robot whose route, as this robot knows it, is not finished.
-  bool replanNeeded() const;
-  void sendAck(Clock::time_point now);
-  void tryCommit(Clock::time_point now);
-  void applyCommit(const ReplanCommit& commit, Clock::time_point now);
+  void detectDeaths(Clock::time_point now);
+  void drive(Clock::time_point now);
+  void transition(RobotTransition t);
   void log(const std::string& line) const;
+
+  // LocalRobot, for the coordinator.
+  const EpochProblem& problem() const override { return protocol_.problem(); }
+  bool planned() const override { return protocol_.state() == ProtocolState::planned; }
+  std::vector<std::pair<int, int>> appliedLog() const override { return protocol_.appliedLog(); }
+  bool planningBegan() const override { return planning_started_.has_value(); }
+  bool hasPlan() const override { return recorder_.recordedAny(); }
+  RouteCut routeCut() const override;
+  void stopDriving(Clock::time_point now) override;
+  void resumeDriving(Clock::time_point now) override;
+  void stopForGood(Clock::time_point now) override;
+  void startEpoch(EpochProblem problem) override;
 
   const config::Mission* mission_;
   std::uint64_t mission_hash_;
@@ -91,31 +117,13 @@ class Robot {
   Protocol protocol_;
   ChooserFactory make_chooser_;
   FleetLedger ledger_;
+  PlanRecorder recorder_;
+  FailureDetector detector_;
+  ReplanCoordinator coordinator_;
   std::optional<Executor> executor_;
-  std::uint32_t recorded_epoch_ = 0;  // epochs whose plans are in the ledger: < this, or all when planned
-  bool recorded_any_ = false;
+  RobotPhase phase_ = RobotPhase::joining;
   std::optional<Clock::time_point> planning_started_;
   std::optional<Clock::time_point> planning_ended_;
-  // Dead-peer detection and agreement.
-  std::vector<int> dead_;                       // mission indices, ascending
-  std::map<int, Clock::time_point> declared_at_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> last_progress_;  // by mission index: (epoch, steps)
-  std::uint32_t committed_epoch_ = 0;
-  bool stopped_ = false;                         // acked, waiting for the commit
-  std::vector<int> acked_dead_;                  // the dead set of this robot's latest ack
-  std::map<std::uint32_t, ReplanAck> acks_;      // by robot id: the latest ack for committed_epoch_ + 1
-  std::map<std::uint32_t, ReplanCommit> held_commits_;  // later than committed_epoch_ + 1
-  ReplanCommit last_commit_;
-  // For a commit that loses to another for the same epoch: the state before it.
-  struct BeforeCommit {
-    FleetLedger ledger;
-    EpochProblem problem;
-    std::vector<std::pair<int, int>> log;
-  };
-  std::optional<BeforeCommit> before_last_commit_;
-  bool told_dead_ = false;
-  std::optional<Clock::time_point> last_tick_;
-  Clock::time_point grace_until_{};
   std::function<void(std::string_view)> log_;
 };
 

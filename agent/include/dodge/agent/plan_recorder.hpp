@@ -1,0 +1,33 @@
+#pragma once
+// Records each epoch's plan in the fleet's ledger once its planning has ended on the replica:
+// the replica's partition after the mission's post-passes (trimming double claims, balancing
+// sizes: plan/balance.hpp), which are the same on every robot because the replicas are. The
+// ledger builds every participant's route from it (replan.hpp), the executor drives this robot's.
+
+#include <cstdint>
+
+#include "dodge/agent/protocol.hpp"
+#include "dodge/agent/replan.hpp"
+#include "dodge/config/mission.hpp"
+
+namespace dodge::agent {
+
+class PlanRecorder {
+ public:
+  // `mission` must outlive the recorder.
+  explicit PlanRecorder(const config::Mission& mission) : mission_(&mission) {}
+
+  // When `protocol` has finished planning an epoch whose plan is not recorded yet (an older
+  // epoch planned again after a switch of commits is not): records it in `ledger`. True when it
+  // recorded.
+  bool recordIfPlanned(const Protocol& protocol, FleetLedger& ledger);
+  // Some epoch's plan is recorded.
+  bool recordedAny() const { return recorded_any_; }
+
+ private:
+  const config::Mission* mission_;
+  std::uint32_t next_epoch_ = 0;  // epochs below it are recorded (once recorded_any_)
+  bool recorded_any_ = false;
+};
+
+}  // namespace dodge::agent

@@ -1,0 +1,25 @@
+#include "dodge/agent/plan_recorder.hpp"
+
+#include <utility>
+#include <vector>
+
+#include "dodge/plan/balance.hpp"
+
+namespace dodge::agent {
+
+bool PlanRecorder::recordIfPlanned(const Protocol& protocol, FleetLedger& ledger) {
+  if (protocol.state() != ProtocolState::planned) return false;
+  if (recorded_any_ && protocol.epoch() < next_epoch_) return false;
+  const policy::CoverageEnv& replica = protocol.replica();
+  plan::Partition partition = replica.partition();
+  plan::runPostPass(replica.grid(), protocol.problem().starts, partition,
+                    plan::PostPass{!mission_->planning.keep_overlap, mission_->planning.balance});
+  std::vector<std::vector<map::CellId>> subareas;
+  for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
+  ledger.recordPlan(protocol.problem(), subareas);
+  next_epoch_ = protocol.epoch() + 1;
+  recorded_any_ = true;
+  return true;
+}
+
+}  // namespace dodge::agent
