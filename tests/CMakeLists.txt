@@ -25,6 +25,7 @@ dodge_add_gtest(trainer_test SOURCES unit/train/trainer_test.cpp LIBS dodge::tra
 dodge_add_gtest(protocol_test SOURCES unit/agent/protocol_test.cpp LIBS dodge::agent_core)
 dodge_add_gtest(robot_test SOURCES unit/agent/robot_test.cpp LIBS dodge::agent_core)
 dodge_add_gtest(replan_test SOURCES unit/agent/replan_test.cpp LIBS dodge::agent_core)
+dodge_add_gtest(replan_coordinator_test SOURCES unit/agent/replan_coordinator_test.cpp LIBS dodge::agent_core)
 dodge_add_gtest(daemon_test SOURCES unit/agent/daemon_test.cpp LIBS dodge::monitor_app)
 dodge_add_gtest(fleet_view_test SOURCES unit/monitor/fleet_view_test.cpp LIBS dodge::monitor_core)
 add_subdirectory(system)

@@ -162,6 +162,28 @@ TEST(Robot, ItWaitsForPeersStillDrivingAndNotForSilentOnes) {
   EXPECT_TRUE(early->fleetSettled(f.now));
 }
 
+TEST(RobotPhase, TransitionsApplyOnlyWhereTheyAreNamed) {
+  using P = RobotPhase;
+  using T = RobotTransition;
+  EXPECT_EQ(nextPhase(P::joining, T::fleet_heard, false, false), P::planning);
+  EXPECT_EQ(nextPhase(P::planning, T::fleet_heard, false, false), std::nullopt);
+  EXPECT_EQ(nextPhase(P::joining, T::route_started, true, false), std::nullopt);
+  EXPECT_EQ(nextPhase(P::planning, T::route_started, true, false), P::executing);
+  EXPECT_EQ(nextPhase(P::replanning, T::route_started, true, true), P::finished);
+  EXPECT_EQ(nextPhase(P::executing, T::route_driven, true, false), std::nullopt);
+  EXPECT_EQ(nextPhase(P::executing, T::route_driven, true, true), P::finished);
+  EXPECT_EQ(nextPhase(P::replanning, T::route_driven, true, true), std::nullopt) << "stopped: the commit decides";
+  EXPECT_EQ(nextPhase(P::joining, T::replan, false, false), P::replanning);
+  EXPECT_EQ(nextPhase(P::finished, T::replan, true, true), P::replanning);
+  EXPECT_EQ(nextPhase(P::replanning, T::resumed, true, false), P::executing);
+  EXPECT_EQ(nextPhase(P::replanning, T::resumed, true, true), P::finished);
+  EXPECT_EQ(nextPhase(P::replanning, T::resumed, false, false), P::planning);
+  EXPECT_EQ(nextPhase(P::executing, T::declared_dead, true, false), P::dead);
+  for (const T t : {T::fleet_heard, T::route_started, T::route_driven, T::replan, T::resumed, T::declared_dead}) {
+    EXPECT_EQ(nextPhase(P::dead, t, true, true), std::nullopt) << "dead stays dead: " << toString(t);
+  }
+}
+
 TEST(Executor, DrivesAtTheMissionsSpeedFromTheStart) {
   const config::Mission mission = quickMission(20);
   std::vector<map::CellId> cells;
