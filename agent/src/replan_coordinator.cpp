@@ -254,23 +254,26 @@ void ReplanCoordinator::applyInOrder(const ReplanCommit& commit, Clock::time_poi
 void ReplanCoordinator::switchTo(const ReplanCommit& commit, Clock::time_point now) {
   log("epoch " + std::to_string(commit.epoch) + ": switches to robot " + std::to_string(commit.coordinator_id) +
       "'s commit");
-  *ledger_ = before_last_commit_->ledger;
-  local_->startEpoch(before_last_commit_->problem);
+  // The winner applies to the state the loser was applied to: its ledger, its epoch and the
+  // turns applied in it (the epoch started again has applied none).
+  BeforeCommit before = std::move(*before_last_commit_);
+  *ledger_ = before.ledger;
+  local_->startEpoch(before.problem);
   committed_epoch_ = commit.epoch - 1;
-  applyCommit(commit, now);
+  applyCommit(commit, now, std::move(before));
 }
 
-void ReplanCoordinator::applyCommit(const ReplanCommit& commit, Clock::time_point now) {
+void ReplanCoordinator::applyCommit(const ReplanCommit& commit, Clock::time_point now, std::optional<BeforeCommit> before) {
   declareDead(indicesOf(commit.dead_ids), now, "in the fleet's commit");
   if (self_dead_) return;
   if (commit.execution && !local_->hasPlan()) {
     log("dropped a commit for epoch " + std::to_string(commit.epoch) + ": execution re-plan before any plan");
     return;
   }
-  before_last_commit_ = BeforeCommit{*ledger_, local_->problem(), local_->appliedLog()};
+  before_last_commit_ = before ? std::move(*before) : BeforeCommit{*ledger_, local_->problem(), local_->appliedLog()};
   EpochProblem next;
   try {
-    next = ledger_->applyCommit(commit, local_->problem(), local_->appliedLog());
+    next = ledger_->applyCommit(commit, before_last_commit_->problem, before_last_commit_->log);
   } catch (const std::exception& e) {
     // A commit that does not fit this robot's ledger never touches it.
     *ledger_ = before_last_commit_->ledger;

@@ -277,6 +277,34 @@ TEST(ReplanCoordinator, OfConflictingCommitsTheSmallerDeadSetWinsInEitherOrder) 
   expectSameProblem(winner_first.local.problem_, only_winner.local.problem_);
 }
 
+// The same for a death during planning: after the switch, the turns kept are those of the epoch
+// the losing commit had replaced, not of its restart (which has applied none).
+TEST(ReplanCoordinator, ASwitchToAWinningPlanningCommitKeepsTheTurnsOfTheEpochBefore) {
+  const auto planningCommit = [](const Party& p, std::uint32_t coordinator_id, std::vector<std::uint32_t> dead,
+                                 std::vector<std::uint32_t> participants) {
+    ReplanCommit c = p.commit(coordinator_id, std::move(dead), std::move(participants));
+    c.execution = false;
+    c.cuts.clear();
+    c.keep_turns = 6;
+    return c;
+  };
+  const std::vector<std::pair<int, int>> turns{{0, 1}, {1, 2}, {2, 8}, {3, 11}, {0, 4}, {1, 7}, {2, 12}};
+  Party only_winner(3);
+  only_winner.local.planned_ = false;
+  only_winner.local.log_ = turns;
+  only_winner.coordinator.onCommit(planningCommit(only_winner, 1, {4}, {1, 2, 3}), only_winner.now);
+  ASSERT_EQ(only_winner.local.started_.size(), 1U);
+  EXPECT_EQ(only_winner.local.problem_.claims, (std::vector<std::vector<map::CellId>>{{1, 4}, {2, 7}, {8}}));
+
+  Party loser_first(3);
+  loser_first.local.planned_ = false;
+  loser_first.local.log_ = turns;
+  loser_first.coordinator.onCommit(planningCommit(loser_first, 2, {1, 4}, {2, 3}), loser_first.now);
+  loser_first.coordinator.onCommit(planningCommit(loser_first, 1, {4}, {1, 2, 3}), loser_first.now);
+  ASSERT_EQ(loser_first.local.started_.size(), 3U);
+  expectSameProblem(loser_first.local.problem_, only_winner.local.problem_);
+}
+
 TEST(ReplanCoordinator, CommitsOfOneEpochWithEqualDeadSetsGoToTheLowerCoordinator) {
   Party p(1);
   EXPECT_TRUE(commitWins(p.commit(1, {4}, {1, 2, 3}), p.commit(2, {3}, {1, 2, 4})));

@@ -118,7 +118,9 @@ class ReplanCoordinator {
   bool wellFormed(const ReplanCommit& commit) const;
   // Applies the commit that follows committed_epoch_, then the held ones that follow it.
   void applyInOrder(const ReplanCommit& commit, Clock::time_point now);
-  void applyCommit(const ReplanCommit& commit, Clock::time_point now);
+  struct BeforeCommit;
+  // Applies `commit` to the current state, or to `before` (a switch of commits, rolled back).
+  void applyCommit(const ReplanCommit& commit, Clock::time_point now, std::optional<BeforeCommit> before = std::nullopt);
   void switchTo(const ReplanCommit& commit, Clock::time_point now);
   void log(const std::string& line) const;
 
