@@ -1,5 +1,8 @@
+add_subdirectory(messages)
+add_subdirectory(dds)
+
 # The daemon's protocol state machine and the choice policies it plans with. No DDS in here:
-# the DDS adaptor implements dodge::agent::Transport on top of this library.
+# the DDS adaptor (dds/) implements dodge::agent::Transport for it.
 add_library(dodge_agent_core
   src/choice_policy.cpp
   src/executor.cpp
@@ -10,20 +13,15 @@ add_library(dodge_agent_core
 )
 add_library(dodge::agent_core ALIAS dodge_agent_core)
 target_include_directories(dodge_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_agent_core PUBLIC dodge::common)
+target_link_libraries(dodge_agent_core PUBLIC dodge::messages dodge::common)
 dodge_set_warnings(dodge_agent_core)
 
-# The Fast DDS adaptor and the daemon around it: the only part of the agent that includes DDS.
-add_library(dodge_agent_dds
-  src/daemon.cpp
-  src/dds_node.cpp
-)
-add_library(dodge::agent_dds ALIAS dodge_agent_dds)
-target_link_libraries(dodge_agent_dds PUBLIC dodge::agent_core PRIVATE dodge::msgs)
-# Where defaultLoopbackProfile() looks when the binary is not installed.
-target_compile_definitions(dodge_agent_dds PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-dodge_set_warnings(dodge_agent_dds)
+# The daemon around a robot: command line, DDS node, protocol and executor wired together.
+add_library(dodge_agent_daemon src/daemon.cpp)
+add_library(dodge::agent_daemon ALIAS dodge_agent_daemon)
+target_link_libraries(dodge_agent_daemon PUBLIC dodge::agent_core dodge::dds)
+dodge_set_warnings(dodge_agent_daemon)
 
 add_executable(dodge-agent main.cpp)
-target_link_libraries(dodge-agent PRIVATE dodge::agent_dds)
+target_link_libraries(dodge-agent PRIVATE dodge::agent_daemon)
 dodge_set_warnings(dodge-agent)

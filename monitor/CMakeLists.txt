@@ -7,13 +7,14 @@ add_library(dodge_monitor_core
 )
 add_library(dodge::monitor_core ALIAS dodge_monitor_core)
 target_include_directories(dodge_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_monitor_core PUBLIC dodge::agent_core dodge::common)
+target_link_libraries(dodge_monitor_core PUBLIC dodge::messages dodge::common)
 dodge_set_warnings(dodge_monitor_core)
 
-# dodge-monitor: the view fed over DDS (the agent's DDS adaptor, monitor role).
+# dodge-monitor: the view fed over DDS (the DDS adaptor in its monitor role). Nothing of the
+# agent's core (protocol, re-planning, choice policies) is linked.
 add_library(dodge_monitor_app src/monitor_app.cpp)
 add_library(dodge::monitor_app ALIAS dodge_monitor_app)
-target_link_libraries(dodge_monitor_app PUBLIC dodge::monitor_core dodge::agent_dds)
+target_link_libraries(dodge_monitor_app PUBLIC dodge::monitor_core dodge::dds)
 dodge_set_warnings(dodge_monitor_app)
 
 add_executable(dodge-monitor main.cpp)

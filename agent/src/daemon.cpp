@@ -60,38 +60,12 @@ std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv)
   return o;
 }
 
-std::filesystem::path defaultLoopbackProfile() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto installed = exe.parent_path().parent_path() / "share" / "dodge" / "dds" / "loopback.xml";
-    if (std::filesystem::is_regular_file(installed, ec)) return installed;
-  }
-  return std::filesystem::path(DODGE_SOURCE_DIR) / "configs" / "dds" / "loopback.xml";
-}
-
 namespace {
 
 std::uint64_t newIncarnation() {
   // Wall-clock nanoseconds: a restarted process (same id) always differs from its earlier self.
   return static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()) ^
          (static_cast<std::uint64_t>(getpid()) << 1);
-}
-
-std::string rejectionSummary(const Protocol& protocol) {
-  std::ostringstream out;
-  out << protocol.rejectedTotal();
-  if (protocol.rejectedTotal() == 0) return out.str();
-  out << " (";
-  bool first = true;
-  for (int r = 0; r < kRejectionKinds; ++r) {
-    const auto n = protocol.rejected(static_cast<Rejection>(r));
-    if (n == 0) continue;
-    out << (first ? "" : ", ") << toString(static_cast<Rejection>(r)) << " " << n;
-    first = false;
-  }
-  out << ")";
-  return out.str();
 }
 
 // How long a robot that leaves waits for its last reliable messages to be acknowledged.
@@ -118,6 +92,7 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
 
   const DdsProfileChoice profile = selectDdsProfile(options.dds_profile, defaultLoopbackProfile());
   DdsNode node(options.domain, "dodge-agent " + std::to_string(options.id), DdsRole::robot, profile);
+  node.setLogSink([&](std::string_view line) { log.line(me + std::string(line)); });
   const std::uint64_t incarnation = newIncarnation();
 
   const policy::CoverageEnv start_env = missionReplica(mission, loaded->config.envConfig(false));
@@ -193,7 +168,8 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
       if (phase == RobotPhase::finished) {
         finished_at = now;
         log.line(me + "route driven (" + std::to_string(robot.executor()->covered()) + " mini-cells); dropped messages: " +
-                 rejectionSummary(robot.protocol()) + "; waiting for the fleet to finish");
+                 robot.protocol().rejections().summary() + "; failed writes: " + node.failedWrites() +
+                 "; waiting for the fleet to finish");
       }
     }
     if (phase == RobotPhase::joining && now - started > start_timeout) {
@@ -201,7 +177,7 @@ int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, s
       robot.leave(now);
       log.line(me + "not every robot heard within " + std::to_string(mission.timing.start_timeout_s) +
                " s (timing.start_timeout_s); missing: " + idList(robot.protocol().unheardRobots()) +
-               "; dropped messages: " + rejectionSummary(robot.protocol()));
+               "; dropped messages: " + robot.protocol().rejections().summary());
       return kExitStartTimeout;
     }
     if (finished_at && robot.fleetSettled(now)) {

@@ -9,8 +9,6 @@
 
 namespace dodge::agent {
 
-Transport::~Transport() = default;
-
 std::string_view toString(ProtocolState state) {
   switch (state) {
     case ProtocolState::joining: return "joining";
@@ -142,19 +140,12 @@ std::vector<std::pair<int, int>> Protocol::appliedLog() const {
   return log;
 }
 
-std::uint64_t Protocol::rejectedTotal() const {
-  std::uint64_t total = 0;
-  for (const auto n : rejected_) total += n;
-  return total;
-}
-
 void Protocol::log(const std::string& line) const {
   if (log_) log_("robot " + std::to_string(my_id_) + ": " + line);
 }
 
 void Protocol::reject(Rejection reason, const std::string& detail) {
-  auto& count = rejected_[static_cast<std::size_t>(reason)];
-  if (count++ == 0) log("dropped (" + std::string(toString(reason)) + "): " + detail);
+  if (rejected_.count(reason)) log("dropped (" + std::string(toString(reason)) + "): " + detail);
 }
 
 long long Protocol::turnOf(std::uint32_t round, int index) const {

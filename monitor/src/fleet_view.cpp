@@ -99,12 +99,6 @@ FleetView::FleetView(const config::Mission& mission, std::uint64_t mission_hash)
   }
 }
 
-std::uint64_t FleetView::rejectedTotal() const {
-  std::uint64_t total = 0;
-  for (const auto n : rejected_) total += n;
-  return total;
-}
-
 int FleetView::restarts() const {
   int total = 0;
   for (const auto& r : robots_) total += r.restarts;
@@ -112,8 +106,7 @@ int FleetView::restarts() const {
 }
 
 void FleetView::reject(MonitorRejection reason, const std::string& detail) {
-  auto& count = rejected_[static_cast<std::size_t>(reason)];
-  if (count++ == 0 && log_) log_("monitor: dropped (" + std::string(toString(reason)) + "): " + detail);
+  if (rejected_.count(reason) && log_) log_("monitor: dropped (" + std::string(toString(reason)) + "): " + detail);
 }
 
 void FleetView::accepted(Clock::time_point now) {

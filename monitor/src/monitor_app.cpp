@@ -6,10 +6,11 @@
 #include <chrono>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <variant>
 
-#include "dodge/agent/daemon.hpp"
 #include "dodge/agent/dds_node.hpp"
 #include "dodge/agent/timed_log.hpp"
 #include "dodge/config/mission.hpp"
@@ -94,6 +95,7 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
   const std::uint64_t hash = config::missionHash(mission);
   const auto profile = agent::selectDdsProfile(options.dds_profile, agent::defaultLoopbackProfile());
   agent::DdsNode node(options.domain, "dodge-monitor", agent::DdsRole::monitor, profile);
+  node.setLogSink([&](std::string_view line) { log.line("monitor: " + std::string(line)); });
   FleetView view(mission, hash);
   view.setLogSink([&](std::string_view line) { log.line(line); });
   const bool tty = options.view == ViewMode::tty || (options.view == ViewMode::automatic && isatty(STDOUT_FILENO));

@@ -175,11 +175,7 @@ std::string robotLine(const FleetView& view, std::size_t k, Clock::time_point no
 }
 
 std::string footer(const FleetView& view) {
-  std::string line = "rejected " + std::to_string(view.rejectedTotal());
-  for (int k = 0; k < kMonitorRejectionKinds; ++k) {
-    const auto reason = static_cast<MonitorRejection>(k);
-    if (view.rejected(reason) > 0) line += " (" + std::string(toString(reason)) + " " + std::to_string(view.rejected(reason)) + ")";
-  }
+  std::string line = "rejected " + view.rejections().summary();
   line += "  restarts " + std::to_string(view.restarts());
   if (view.complete()) line += "  complete";
   if (view.allFinished()) line += "  all finished";

@@ -42,8 +42,4 @@ std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& args)
 // Log lines go to `log`. Throws dodge::Error for bad input (caught by main).
 int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, std::ostream& log);
 
-// Where the loopback-only profile is: next to an installed binary (../share/dodge/dds/), else
-// in the source tree this was built from.
-std::filesystem::path defaultLoopbackProfile();
-
 }  // namespace dodge::agent

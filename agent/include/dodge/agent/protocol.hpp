@@ -16,7 +16,6 @@
 // A bad message is counted by reason, logged the first time its reason is seen, dropped, and
 // never touches the replica (legality is checked with the environment's rules before a step).
 
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -28,6 +27,7 @@
 
 #include "dodge/agent/choice_policy.hpp"
 #include "dodge/agent/messages.hpp"
+#include "dodge/agent/reason_counter.hpp"
 #include "dodge/agent/replan.hpp"
 #include "dodge/agent/transport.hpp"
 #include "dodge/config/mission.hpp"
@@ -123,8 +123,9 @@ class Protocol {
   std::uint64_t digest() const { return replicaDigest(*env_); }
   // Choices applied so far (turns of Algorithm 1, lazy ones included).
   int appliedTurns() const { return static_cast<int>(applied_cells_.size()); }
-  std::uint64_t rejected(Rejection reason) const { return rejected_[static_cast<std::size_t>(reason)]; }
-  std::uint64_t rejectedTotal() const;
+  std::uint64_t rejected(Rejection reason) const { return rejected_[reason]; }
+  std::uint64_t rejectedTotal() const { return rejected_.total(); }
+  const ReasonCounter<Rejection, kRejectionKinds>& rejections() const { return rejected_; }
   // Peers' digests that differed from this replica's digest after the same turn.
   std::uint64_t digestMismatches() const { return digest_mismatches_; }
 
@@ -177,7 +178,7 @@ class Protocol {
   std::vector<int> applied_cells_;                  // node applied at each turn
   std::vector<std::uint64_t> digest_after_;         // replica digest after each turn
   long long max_turns_ = 0;                         // beyond this no plan runs (stale_round)
-  std::array<std::uint64_t, kRejectionKinds> rejected_{};
+  ReasonCounter<Rejection, kRejectionKinds> rejected_;
   std::uint64_t digest_mismatches_ = 0;
   std::uint64_t heartbeat_sequence_ = 0;
   std::uint8_t activity_state_ = heartbeat_state::kPlanning;  // once planned

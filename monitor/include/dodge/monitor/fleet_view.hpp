@@ -13,7 +13,6 @@
 // driven mini-cells are kept as a count grid updated by each advance, and the plan metrics are
 // recomputed only when a plan changes.
 
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "dodge/agent/messages.hpp"
+#include "dodge/agent/reason_counter.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/map/cell_grid.hpp"
 
@@ -130,8 +130,9 @@ class FleetView {
 
   agent::CoverageState coverageState(Clock::time_point now) const;
 
-  std::uint64_t rejected(MonitorRejection reason) const { return rejected_[static_cast<std::size_t>(reason)]; }
-  std::uint64_t rejectedTotal() const;
+  std::uint64_t rejected(MonitorRejection reason) const { return rejected_[reason]; }
+  std::uint64_t rejectedTotal() const { return rejected_.total(); }
+  const agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds>& rejections() const { return rejected_; }
   int restarts() const;  // over all robots
 
   // Where log lines go (each starts with "monitor: "); none by default.
@@ -160,7 +161,7 @@ class FleetView {
   std::uint32_t newest_epoch_ = 0;
   bool replicas_agree_ = false;
   std::optional<Clock::time_point> first_accepted_;
-  std::array<std::uint64_t, kMonitorRejectionKinds> rejected_{};
+  agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds> rejected_;
   std::function<void(std::string_view)> log_;
   std::vector<ReplanView> replans_;
 };

@@ -1,10 +1,12 @@
 #include "dodge/agent/dds_node.hpp"
 
 #include <algorithm>
+#include <array>
 #include <condition_variable>
 #include <cstdlib>
+#include <functional>
 #include <mutex>
-#include <sstream>
+#include <string_view>
 #include <utility>
 
 #include <dodge/msg/dodgePubSubTypes.h>
@@ -23,6 +25,9 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "dodge/agent/idl_mapping.hpp"
+#include "dodge/agent/reason_counter.hpp"
+
 namespace dodge::agent {
 
 namespace dds = eprosima::fastdds::dds;
@@ -31,143 +36,6 @@ using RetCode = eprosima::fastrtps::types::ReturnCode_t;
 namespace {
 
 constexpr const char* kProfileVariable = "FASTRTPS_DEFAULT_PROFILES_FILE";
-
-// --- copies between the mirror structs and the generated types ------------------------------
-
-msg::MiniCell toDds(const MiniCell& m) {
-  msg::MiniCell out;
-  out.row(m.row);
-  out.col(m.col);
-  return out;
-}
-MiniCell fromDds(const msg::MiniCell& m) { return {m.row(), m.col()}; }
-
-msg::Heartbeat toDds(const Heartbeat& m) {
-  msg::Heartbeat out;
-  out.robot_id(m.robot_id);
-  out.incarnation(m.incarnation);
-  out.sequence_number(m.sequence_number);
-  out.state(m.state);
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.mini_cells_covered(m.mini_cells_covered);
-  return out;
-}
-Heartbeat fromDds(const msg::Heartbeat& m) {
-  return {m.robot_id(), m.incarnation(), m.sequence_number(), m.state(), m.mission_hash(), m.epoch(),
-          m.mini_cells_covered()};
-}
-
-msg::NodeChoice toDds(const NodeChoice& m) {
-  msg::NodeChoice out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.round(m.round);
-  out.robot_id(m.robot_id);
-  out.cell(m.cell);
-  return out;
-}
-NodeChoice fromDds(const msg::NodeChoice& m) { return {m.mission_hash(), m.epoch(), m.round(), m.robot_id(), m.cell()}; }
-
-msg::ReplicaDigest toDds(const ReplicaDigest& m) {
-  msg::ReplicaDigest out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.round(m.round);
-  out.robot_id(m.robot_id);
-  out.digest(m.digest);
-  return out;
-}
-ReplicaDigest fromDds(const msg::ReplicaDigest& m) {
-  return {m.mission_hash(), m.epoch(), m.round(), m.robot_id(), m.digest()};
-}
-
-msg::Plan toDds(const Plan& m) {
-  msg::Plan out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.robot_id(m.robot_id);
-  out.subarea_cells(m.subarea_cells);
-  out.route().reserve(m.route.size());
-  for (const auto& c : m.route) out.route().push_back(toDds(c));
-  out.replica_digest(m.replica_digest);
-  return out;
-}
-Plan fromDds(const msg::Plan& m) {
-  Plan out;
-  out.mission_hash = m.mission_hash();
-  out.epoch = m.epoch();
-  out.robot_id = m.robot_id();
-  out.subarea_cells = m.subarea_cells();
-  out.route.reserve(m.route().size());
-  for (const auto& c : m.route()) out.route.push_back(fromDds(c));
-  out.replica_digest = m.replica_digest();
-  return out;
-}
-
-msg::Progress toDds(const Progress& m) {
-  msg::Progress out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.robot_id(m.robot_id);
-  out.mini_cells_covered(m.mini_cells_covered);
-  out.current(toDds(m.current));
-  return out;
-}
-Progress fromDds(const msg::Progress& m) {
-  return {m.mission_hash(), m.epoch(), m.robot_id(), m.mini_cells_covered(), fromDds(m.current())};
-}
-
-msg::ReplanAck toDds(const ReplanAck& m) {
-  msg::ReplanAck out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.robot_id(m.robot_id);
-  out.dead_ids(m.dead_ids);
-  out.route_epoch(m.route_epoch);
-  out.planning_complete(m.planning_complete);
-  out.applied_turns(m.applied_turns);
-  out.mini_cells_covered(m.mini_cells_covered);
-  return out;
-}
-ReplanAck fromDds(const msg::ReplanAck& m) {
-  return {m.mission_hash(), m.epoch(),           m.robot_id(),       m.dead_ids(),
-          m.route_epoch(),  m.planning_complete(), m.applied_turns(), m.mini_cells_covered()};
-}
-
-msg::ReplanCommit toDds(const ReplanCommit& m) {
-  msg::ReplanCommit out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.coordinator_id(m.coordinator_id);
-  out.dead_ids(m.dead_ids);
-  out.participant_ids(m.participant_ids);
-  out.execution(m.execution);
-  out.keep_turns(m.keep_turns);
-  out.cuts(m.cuts);
-  out.dead_progress(m.dead_progress);
-  return out;
-}
-ReplanCommit fromDds(const msg::ReplanCommit& m) {
-  return {m.mission_hash(), m.epoch(),      m.coordinator_id(), m.dead_ids(),     m.participant_ids(),
-          m.execution(),    m.keep_turns(), m.cuts(),           m.dead_progress()};
-}
-
-msg::CoverageState toDds(const CoverageState& m) {
-  msg::CoverageState out;
-  out.mission_hash(m.mission_hash);
-  out.epoch(m.epoch);
-  out.robot_ids(m.robot_ids);
-  out.alive(m.alive);
-  out.state(m.state);
-  out.cells(m.cells);
-  out.mini_cells_covered(m.mini_cells_covered);
-  out.coverage_fraction(m.coverage_fraction);
-  out.overlap(m.overlap);
-  out.ratio(m.ratio);
-  out.replicas_agree(m.replicas_agree);
-  return out;
-}
 
 // --- the loopback-only check ---------------------------------------------------------------
 
@@ -228,8 +96,8 @@ class Inbox {
   std::vector<Message> queue_;
 };
 
-// Takes every sample as it arrives, drops this participant's own, queues the mirror.
-template <typename DdsType>
+// Takes every sample as it arrives, drops this participant's own, queues it as a Message.
+template <typename DdsType, typename Message>
 class QueueingListener final : public dds::DataReaderListener {
  public:
   QueueingListener(Inbox& inbox, eprosima::fastrtps::rtps::GuidPrefix_t own) : inbox_(&inbox), own_(own) {}
@@ -238,7 +106,7 @@ class QueueingListener final : public dds::DataReaderListener {
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == RetCode::RETCODE_OK) {
       if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_) continue;
-      inbox_->push(fromDds(sample));
+      inbox_->push(fromIdl<Message>(sample));
     }
   }
 
@@ -247,7 +115,38 @@ class QueueingListener final : public dds::DataReaderListener {
   eprosima::fastrtps::rtps::GuidPrefix_t own_;
 };
 
+// The topics a node may write, one writer each.
+enum class Writer { heartbeats, choices, digests, plans, progress, coverage, acks, commits };
+constexpr std::size_t kWriterKinds = 8;
+
+const msg::TopicSpec& topicOf(Writer writer) {
+  switch (writer) {
+    case Writer::heartbeats: return msg::kHeartbeatsTopic;
+    case Writer::choices: return msg::kChoicesTopic;
+    case Writer::digests: return msg::kDigestsTopic;
+    case Writer::plans: return msg::kPlansTopic;
+    case Writer::progress: return msg::kProgressTopic;
+    case Writer::coverage: return msg::kCoverageTopic;
+    case Writer::acks: return msg::kReplanAcksTopic;
+    case Writer::commits: return msg::kReplanCommitsTopic;
+  }
+  return msg::kHeartbeatsTopic;
+}
+
+// The topic's name: how a failed write is reported (ReasonCounter).
+std::string_view toString(Writer writer) { return topicOf(writer).name; }
+
 }  // namespace
+
+std::filesystem::path defaultLoopbackProfile() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "dodge" / "dds" / "loopback.xml";
+    if (std::filesystem::is_regular_file(installed, ec)) return installed;
+  }
+  return std::filesystem::path(DODGE_SOURCE_DIR) / "configs" / "dds" / "loopback.xml";
+}
 
 DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
                                   const std::filesystem::path& loopback_default) {
@@ -260,7 +159,7 @@ DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& re
   } else {
     choice = {loopback_default, false};
   }
-  const std::string what = requested ? "--dds-profile" : from_env != nullptr && *from_env != '\0' ? kProfileVariable : "the default profile";
+  const std::string what = requested ? "the requested profile" : from_env != nullptr && *from_env != '\0' ? kProfileVariable : "the default profile";
   if (!std::filesystem::is_regular_file(choice.file)) {
     throw DdsError(what + ": expected a Fast DDS XML profile file, found no file at " + choice.file.string());
   }
@@ -275,16 +174,11 @@ struct DdsNode::Impl {
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
-  dds::DataWriter* heartbeats = nullptr;
-  dds::DataWriter* choices = nullptr;
-  dds::DataWriter* digests = nullptr;
-  dds::DataWriter* plans = nullptr;
-  dds::DataWriter* progress = nullptr;
-  dds::DataWriter* coverage = nullptr;
-  dds::DataWriter* acks = nullptr;
-  dds::DataWriter* commits = nullptr;
+  std::array<dds::DataWriter*, kWriterKinds> writers{};  // by Writer; null where the role writes none
   dds::DataReader* heartbeat_reader = nullptr;
   std::string summary;
+  ReasonCounter<Writer, kWriterKinds> failed_writes;
+  std::function<void(std::string_view)> log;
 
   ~Impl() {
     if (participant == nullptr) return;
@@ -300,7 +194,8 @@ struct DdsNode::Impl {
     return t;
   }
 
-  dds::DataWriter* writer(const msg::TopicSpec& spec, dds::TypeSupport type) {
+  void addWriter(Writer which, dds::TypeSupport type) {
+    const msg::TopicSpec& spec = topicOf(which);
     dds::Topic* t = topic(spec, std::move(type));
     dds::DataWriterQos qos;
     if (publisher->get_datawriter_qos_from_profile(spec.writer_profile, qos) != RetCode::RETCODE_OK) {
@@ -309,10 +204,10 @@ struct DdsNode::Impl {
     }
     dds::DataWriter* w = publisher->create_datawriter(t, qos);
     if (w == nullptr) throw DdsError(std::string("dds: cannot create a writer on ") + spec.name);
-    return w;
+    writers[static_cast<std::size_t>(which)] = w;
   }
 
-  template <typename DdsType>
+  template <typename DdsType, typename Message>
   dds::DataReader* reader(const msg::TopicSpec& spec, dds::TypeSupport type) {
     dds::Topic* t = topic(spec, std::move(type));
     dds::DataReaderQos qos;
@@ -320,25 +215,31 @@ struct DdsNode::Impl {
       throw DdsError(std::string("dds: data_reader profile '") + spec.reader_profile + "': expected it in " +
                      std::getenv(kProfileVariable) + ", found nothing");
     }
-    listeners.push_back(std::make_unique<QueueingListener<DdsType>>(inbox, participant->guid().guidPrefix));
+    listeners.push_back(std::make_unique<QueueingListener<DdsType, Message>>(inbox, participant->guid().guidPrefix));
     dds::DataReader* r = subscriber->create_datareader(t, qos, listeners.back().get(), dds::StatusMask::data_available());
     if (r == nullptr) throw DdsError(std::string("dds: cannot create a reader on ") + spec.name);
     return r;
   }
 
-  template <typename DdsType, typename Mirror>
-  void write(dds::DataWriter* w, const Mirror& message) {
+  template <typename DdsType, typename Message>
+  void write(Writer which, const Message& message) {
+    dds::DataWriter* w = writers[static_cast<std::size_t>(which)];
     if (w == nullptr) return;
-    DdsType sample = toDds(message);
-    // A failed write is the network's loss (transport.hpp): the protocol tolerates it.
-    w->write(&sample);
+    DdsType sample = toIdl<DdsType>(message);
+    if (w->write(&sample)) return;
+    // A failed write is the network's loss, which the protocol tolerates (transport.hpp): counted,
+    // and logged the first time on each topic.
+    if (failed_writes.count(which) && log) {
+      log(std::string("dds: a write on ") + topicOf(which).name +
+          " failed and the sample is lost; further failures on this topic are only counted");
+    }
   }
 };
 
 DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile)
     : impl_(std::make_unique<Impl>()) {
   if (domain < 0 || domain > 232) {
-    throw DdsError("--domain: expected a DDS domain id in 0..232, found " + std::to_string(domain));
+    throw DdsError("dds: domain id: expected 0..232, found " + std::to_string(domain));
   }
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // The profile file is read on first use, which get_default_participant_qos() is not.
@@ -349,7 +250,7 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   const std::string violation = loopbackViolation(qos);
   if (!violation.empty() && !profile.chosen_by_user) {
     throw DdsError("dds: " + profile.file.string() + ": expected a loopback-only participant profile (is_default_profile), found " +
-                   violation + "\nhint: configs/dds/loopback.xml is the default; pass --dds-profile for another network");
+                   violation + "\nhint: configs/dds/loopback.xml is the default; choose another profile file for another network");
   }
   impl_->summary = violation.empty() ? "loopback only (UDPv4 127.0.0.1, SHM), profile " + profile.file.string()
                                      : "profile " + profile.file.string() + ": " + violation;
@@ -366,44 +267,49 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   const dds::TypeSupport plan(new msg::PlanPubSubType());
   const dds::TypeSupport progress(new msg::ProgressPubSubType());
   Impl& d = *impl_;
-  d.heartbeat_reader = d.reader<msg::Heartbeat>(msg::kHeartbeatsTopic, heartbeat);
-  d.reader<msg::ReplicaDigest>(msg::kDigestsTopic, digest);
-  d.reader<msg::Plan>(msg::kPlansTopic, plan);
-  d.reader<msg::Progress>(msg::kProgressTopic, progress);
+  d.heartbeat_reader = d.reader<msg::Heartbeat, Heartbeat>(msg::kHeartbeatsTopic, heartbeat);
+  d.reader<msg::ReplicaDigest, ReplicaDigest>(msg::kDigestsTopic, digest);
+  d.reader<msg::Plan, Plan>(msg::kPlansTopic, plan);
+  d.reader<msg::Progress, Progress>(msg::kProgressTopic, progress);
   const dds::TypeSupport ack(new msg::ReplanAckPubSubType());
   const dds::TypeSupport commit(new msg::ReplanCommitPubSubType());
-  d.reader<msg::ReplanCommit>(msg::kReplanCommitsTopic, commit);
+  d.reader<msg::ReplanCommit, ReplanCommit>(msg::kReplanCommitsTopic, commit);
   if (role == DdsRole::robot) {
-    d.reader<msg::ReplanAck>(msg::kReplanAcksTopic, ack);
-    d.acks = d.writer(msg::kReplanAcksTopic, ack);
-    d.commits = d.writer(msg::kReplanCommitsTopic, commit);
-    d.reader<msg::NodeChoice>(msg::kChoicesTopic, choice);
-    d.heartbeats = d.writer(msg::kHeartbeatsTopic, heartbeat);
-    d.choices = d.writer(msg::kChoicesTopic, choice);
-    d.digests = d.writer(msg::kDigestsTopic, digest);
-    d.plans = d.writer(msg::kPlansTopic, plan);
-    d.progress = d.writer(msg::kProgressTopic, progress);
+    d.reader<msg::ReplanAck, ReplanAck>(msg::kReplanAcksTopic, ack);
+    d.addWriter(Writer::acks, ack);
+    d.addWriter(Writer::commits, commit);
+    d.reader<msg::NodeChoice, NodeChoice>(msg::kChoicesTopic, choice);
+    d.addWriter(Writer::heartbeats, heartbeat);
+    d.addWriter(Writer::choices, choice);
+    d.addWriter(Writer::digests, digest);
+    d.addWriter(Writer::plans, plan);
+    d.addWriter(Writer::progress, progress);
   } else {
-    d.coverage = d.writer(msg::kCoverageTopic, dds::TypeSupport(new msg::CoverageStatePubSubType()));
+    d.addWriter(Writer::coverage, dds::TypeSupport(new msg::CoverageStatePubSubType()));
   }
 }
 
 DdsNode::~DdsNode() = default;
 
-void DdsNode::publish(const Heartbeat& message) { impl_->write<msg::Heartbeat>(impl_->heartbeats, message); }
-void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>(impl_->choices, message); }
-void DdsNode::publish(const ReplicaDigest& message) { impl_->write<msg::ReplicaDigest>(impl_->digests, message); }
-void DdsNode::publish(const Plan& message) { impl_->write<msg::Plan>(impl_->plans, message); }
-void DdsNode::publish(const Progress& message) { impl_->write<msg::Progress>(impl_->progress, message); }
-void DdsNode::publish(const ReplanAck& message) { impl_->write<msg::ReplanAck>(impl_->acks, message); }
-void DdsNode::publish(const ReplanCommit& message) { impl_->write<msg::ReplanCommit>(impl_->commits, message); }
-void DdsNode::publish(const CoverageState& message) { impl_->write<msg::CoverageState>(impl_->coverage, message); }
+void DdsNode::publish(const Heartbeat& message) { impl_->write<msg::Heartbeat>(Writer::heartbeats, message); }
+void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>(Writer::choices, message); }
+void DdsNode::publish(const ReplicaDigest& message) { impl_->write<msg::ReplicaDigest>(Writer::digests, message); }
+void DdsNode::publish(const Plan& message) { impl_->write<msg::Plan>(Writer::plans, message); }
+void DdsNode::publish(const Progress& message) { impl_->write<msg::Progress>(Writer::progress, message); }
+void DdsNode::publish(const ReplanAck& message) { impl_->write<msg::ReplanAck>(Writer::acks, message); }
+void DdsNode::publish(const ReplanCommit& message) { impl_->write<msg::ReplanCommit>(Writer::commits, message); }
+void DdsNode::publish(const CoverageState& message) { impl_->write<msg::CoverageState>(Writer::coverage, message); }
+
+void DdsNode::setLogSink(std::function<void(std::string_view)> sink) { impl_->log = std::move(sink); }
+
+std::string DdsNode::failedWrites() const { return impl_->failed_writes.summary(); }
 
 bool DdsNode::flush(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool all = true;
-  for (dds::DataWriter* w : {impl_->choices, impl_->digests, impl_->plans, impl_->progress, impl_->coverage, impl_->acks,
-                             impl_->commits}) {
+  for (const Writer reliable : {Writer::choices, Writer::digests, Writer::plans, Writer::progress, Writer::coverage,
+                                Writer::acks, Writer::commits}) {
+    dds::DataWriter* w = impl_->writers[static_cast<std::size_t>(reliable)];
     if (w == nullptr) continue;
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     const eprosima::fastrtps::Duration_t wait(std::max(0.0, left));

@@ -4,7 +4,8 @@
 // configs/dds/*.xml. It implements Transport for the robot (publish copies a mirror struct of
 // messages.hpp into the generated type and writes it) and queues what its readers receive for
 // the owner's thread (wait()), so the protocol and the monitor never see DDS types or threads.
-// Samples written by this node itself are not queued.
+// Samples written by this node itself are not queued. The copies between the two kinds of types
+// are the field lists of idl_mapping.hpp.
 //
 // The participant takes the default participant QoS, i.e. the profile file named by
 // FASTRTPS_DEFAULT_PROFILES_FILE (the only variable Fast DDS 2.9 reads): selectDdsProfile()
@@ -12,9 +13,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dodge/agent/messages.hpp"
@@ -32,11 +35,15 @@ class DdsError : public Error {
 // Which profile file Fast DDS will read, and why.
 struct DdsProfileChoice {
   std::filesystem::path file;
-  bool chosen_by_user = false;  // --dds-profile or FASTRTPS_DEFAULT_PROFILES_FILE
+  bool chosen_by_user = false;  // requested by the daemon's caller, or FASTRTPS_DEFAULT_PROFILES_FILE
 };
 
+// Where the loopback-only profile is: next to an installed binary (../share/dodge/dds/), else
+// in the source tree this was built from.
+std::filesystem::path defaultLoopbackProfile();
+
 // Decides the profile file and exports FASTRTPS_DEFAULT_PROFILES_FILE accordingly: `requested`
-// (a --dds-profile option) if given, else the variable if already set, else the loopback-only
+// (the profile the user asked for) if given, else the variable if already set, else the loopback-only
 // profile `loopback_default`. Throws DdsError naming the file when it does not exist. Must run
 // before the first participant is created in this process.
 DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
@@ -66,6 +73,13 @@ class DdsNode final : public Transport {
   void publish(const ReplanAck& message) override;
   void publish(const ReplanCommit& message) override;
   void publish(const CoverageState& message);
+
+  // Where the report of a failed write goes (one line, the first failure on each topic); none
+  // by default. Set it before publishing, from the owner's thread.
+  void setLogSink(std::function<void(std::string_view)> sink);
+  // Writes that failed so far (each such sample is lost): "0", or the total and the count per
+  // topic, "3 (rt/dodge/progress 3)".
+  std::string failedWrites() const;
 
   // Waits up to `timeout` until every matched reader has acknowledged everything this node's
   // reliable writers wrote (choices, digests, plans, progress, coverage), so that what was sent

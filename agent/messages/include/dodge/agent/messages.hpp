@@ -1,7 +1,8 @@
 #pragma once
 // Plain mirrors of the idl/dodge.idl messages the planning protocol exchanges, field for field
 // with the IDL's names and types, so the protocol, the executor and the monitor's fleet view need
-// no DDS headers. The DDS adaptor (dds_node.hpp) copies between these and the generated types.
+// no DDS headers. The DDS adaptor (dds_node.hpp) copies between these and the generated types
+// through the field lists of idl_mapping.hpp.
 
 #include <cstdint>
 #include <variant>
