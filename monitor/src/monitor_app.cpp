@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -86,6 +87,95 @@ bool fleetGone(const FleetView& view, Clock::time_point now) {
   return true;
 }
 
+// Hands each received message to the view's handler of its type (the monitor reads no choices
+// and no acks).
+void feed(FleetView& view, const std::vector<agent::Message>& inbox, Clock::time_point now) {
+  for (const agent::Message& m : inbox) {
+    std::visit(
+        [&](const auto& message) {
+          using M = std::decay_t<decltype(message)>;
+          if constexpr (std::is_same_v<M, agent::Heartbeat>) view.onHeartbeat(message, now);
+          else if constexpr (std::is_same_v<M, agent::Plan>) view.onPlan(message, now);
+          else if constexpr (std::is_same_v<M, agent::Progress>) view.onProgress(message, now);
+          else if constexpr (std::is_same_v<M, agent::ReplanCommit>) view.onCommit(message, now);
+        },
+        m);
+  }
+}
+
+// What happened to each robot since the last look that is worth a log line: heard, planned,
+// finished its route (each logged when it becomes true).
+class RobotEvents {
+ public:
+  explicit RobotEvents(std::size_t robots) : heard_(robots, false), planned_(robots, false), finished_(robots, false) {}
+
+  void log(const FleetView& view, agent::TimedLog& log) {
+    for (std::size_t k = 0; k < view.robots().size(); ++k) {
+      const RobotView& r = view.robots()[k];
+      const std::string who = "monitor: robot " + std::to_string(r.id);
+      if (r.heard && !heard_[k]) log.line(who + " heard");
+      if (r.has_plan && !planned_[k]) {
+        log.line(who + " planned " + std::to_string(r.plan.subarea_cells.size()) + " cells, route of " +
+                 std::to_string(r.plan.route.size()) + " mini-cells");
+      }
+      const bool done = r.has_plan && r.covered == r.plan.route.size();
+      if (done && !finished_[k]) log.line(who + " finished its route");
+      heard_[k] = r.heard;
+      planned_[k] = r.has_plan;
+      finished_[k] = done;
+    }
+  }
+
+ private:
+  std::vector<bool> heard_, planned_, finished_;
+};
+
+// How the fleet is shown while the monitor runs, and when each output is next due.
+class Display {
+ public:
+  Display(ViewMode mode, std::ostream& screen)
+      : tty_(mode == ViewMode::tty || (mode == ViewMode::automatic && isatty(STDOUT_FILENO))),
+        plain_(mode == ViewMode::plain || (mode == ViewMode::automatic && !tty_)),
+        screen_(&screen) {}
+
+  // The full-screen frame every 200 ms, the status line every second, as the mode asks.
+  void show(const FleetView& view, Clock::time_point now) {
+    if (tty_ && now >= next_frame_) {
+      *screen_ << renderFrame(view, now, terminalStyle()) << std::flush;
+      next_frame_ = now + std::chrono::milliseconds(200);
+    }
+    if (plain_ && now >= next_status_) {
+      *screen_ << statusLine(view, now) << "\n" << std::flush;
+      next_status_ = now + std::chrono::seconds(1);
+    }
+  }
+  // The last frame, so that the screen ends on the final state.
+  void last(const FleetView& view, Clock::time_point now) {
+    if (tty_) *screen_ << renderFrame(view, now, terminalStyle()) << std::flush;
+  }
+
+ private:
+  bool tty_;
+  bool plain_;
+  std::ostream* screen_;
+  Clock::time_point next_frame_{};
+  Clock::time_point next_status_{};
+};
+
+struct Ending {
+  int code;
+  std::string why;
+};
+
+// Whether the mission is over at `now`, and how: complete, past the deadline, or the fleet gone.
+std::optional<Ending> missionEnd(const FleetView& view, Clock::time_point now, Clock::time_point deadline,
+                                 int timeout_s) {
+  if (view.complete() && view.allFinished()) return Ending{kExitComplete, "mission complete"};
+  if (now >= deadline) return Ending{kExitIncomplete, "timeout after " + std::to_string(timeout_s) + " s (--timeout)"};
+  if (fleetGone(view, now)) return Ending{kExitIncomplete, "every robot has left or fallen silent"};
+  return std::nullopt;
+}
+
 }  // namespace
 
 int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signal, std::ostream& screen,
@@ -98,8 +188,7 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
   node.setLogSink([&](std::string_view line) { log.line("monitor: " + std::string(line)); });
   FleetView view(mission, hash);
   view.setLogSink([&](std::string_view line) { log.line(line); });
-  const bool tty = options.view == ViewMode::tty || (options.view == ViewMode::automatic && isatty(STDOUT_FILENO));
-  const bool plain = options.view == ViewMode::plain || (options.view == ViewMode::automatic && !tty);
+  Display display(options.view, screen);
   {
     std::ostringstream hello;
     hello << "monitor: mission " << mission.source << " (hash " << std::hex << hash << std::dec << "), "
@@ -107,70 +196,31 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     log.line(hello.str());
   }
 
-  const auto started = Clock::now();
-  const auto deadline = started + std::chrono::seconds(options.timeout_s);
-  auto next_frame = started;
-  auto next_status = started;
-  auto next_publish = started;
-  std::vector<bool> heard(mission.robots.size(), false), planned(mission.robots.size(), false),
-      finished(mission.robots.size(), false);
+  const auto deadline = Clock::now() + std::chrono::seconds(options.timeout_s);
+  Clock::time_point next_publish{};
+  RobotEvents events(mission.robots.size());
   std::vector<agent::Message> inbox;
-  const auto finish = [&](int code, const std::string& why, Clock::time_point now) {
+  const auto finish = [&](const Ending& end, Clock::time_point now) {
     node.publish(view.coverageState(now));
-    if (tty) screen << renderFrame(view, now, terminalStyle()) << std::flush;
+    display.last(view, now);
     writeReport(view, now, options.out_dir);
-    log.line("monitor: " + why + "; " + statusLine(view, now));
+    log.line("monitor: " + end.why + "; " + statusLine(view, now));
     log.line("monitor: report written to " + (options.out_dir / "report.json").string() + " and report.svg");
-    return code;
+    return end.code;
   };
   while (true) {
     inbox.clear();
     node.wait(inbox, std::chrono::milliseconds(20));
     const auto now = Clock::now();
-    for (const agent::Message& m : inbox) {
-      std::visit(
-          [&](const auto& message) {
-            using M = std::decay_t<decltype(message)>;
-            if constexpr (std::is_same_v<M, agent::Heartbeat>) view.onHeartbeat(message, now);
-            else if constexpr (std::is_same_v<M, agent::Plan>) view.onPlan(message, now);
-            else if constexpr (std::is_same_v<M, agent::Progress>) view.onProgress(message, now);
-            else if constexpr (std::is_same_v<M, agent::ReplanCommit>) view.onCommit(message, now);
-          },
-          m);
-    }
-    // Events worth a log line, once each.
-    for (std::size_t k = 0; k < view.robots().size(); ++k) {
-      const RobotView& r = view.robots()[k];
-      const std::string who = "monitor: robot " + std::to_string(r.id);
-      if (r.heard && !heard[k]) log.line(who + " heard");
-      if (r.has_plan && !planned[k]) {
-        log.line(who + " planned " + std::to_string(r.plan.subarea_cells.size()) + " cells, route of " +
-                 std::to_string(r.plan.route.size()) + " mini-cells");
-      }
-      const bool done = r.has_plan && r.covered == r.plan.route.size();
-      if (done && !finished[k]) log.line(who + " finished its route");
-      heard[k] = r.heard;
-      planned[k] = r.has_plan;
-      finished[k] = done;
-    }
-    if (const int sig = stop_signal.load(); sig != 0) return finish(128 + sig, "stopped by signal " + std::to_string(sig), now);
+    feed(view, inbox, now);
+    events.log(view, log);
+    if (const int sig = stop_signal.load(); sig != 0) return finish({128 + sig, "stopped by signal " + std::to_string(sig)}, now);
     if (now >= next_publish) {
       node.publish(view.coverageState(now));
       next_publish = now + std::chrono::milliseconds(500);
     }
-    if (tty && now >= next_frame) {
-      screen << renderFrame(view, now, terminalStyle()) << std::flush;
-      next_frame = now + std::chrono::milliseconds(200);
-    }
-    if (plain && now >= next_status) {
-      screen << statusLine(view, now) << "\n" << std::flush;
-      next_status = now + std::chrono::seconds(1);
-    }
-    if (view.complete() && view.allFinished()) return finish(kExitComplete, "mission complete", now);
-    if (now >= deadline) {
-      return finish(kExitIncomplete, "timeout after " + std::to_string(options.timeout_s) + " s (--timeout)", now);
-    }
-    if (fleetGone(view, now)) return finish(kExitIncomplete, "every robot has left or fallen silent", now);
+    display.show(view, now);
+    if (const auto end = missionEnd(view, now, deadline, options.timeout_s)) return finish(*end, now);
   }
 }
 
