@@ -21,8 +21,10 @@ find_package(Threads REQUIRED)
 # Errors, the random generator, hashing, argument parsing and the checked YAML readers that the
 # map and mission files share.
 dodge_add_library(NAME core
-  SOURCES core/src/args.cpp core/src/exit_status.cpp core/src/rng.cpp core/src/yaml_support.cpp
+  SOURCES core/src/args.cpp core/src/exit_status.cpp core/src/paths.cpp core/src/rng.cpp core/src/yaml_support.cpp
   PUBLIC yaml-cpp)
+# Where defaultPolicyPath() looks when DODGE_POLICY is not set.
+target_compile_definitions(dodge_core PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The grid, its graph, map files and the terrain generator; the yard map compiled in.
 set(default_map ${PROJECT_SOURCE_DIR}/configs/maps/yard.txt)
@@ -52,14 +54,12 @@ dodge_add_library(NAME policy
           policy/src/policy_file.cpp policy/src/policy_net.cpp policy/src/tensor_file.cpp
           policy/src/dodge_planner.cpp
   PUBLIC dodge::plan Eigen3::Eigen Threads::Threads)
-# Where defaultPolicyPath() looks when DODGE_POLICY is not set.
-target_compile_definitions(dodge_policy PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every planner, registered once (the composition root of plan and policy).
 dodge_add_library(NAME planners SOURCES planners/src/registry.cpp PUBLIC dodge::policy)
 
-# Mission files: the map, the robots, the planning settings (the policy file's C_l).
-dodge_add_library(NAME config SOURCES config/src/mission.cpp PUBLIC dodge::map PRIVATE dodge::policy)
+# Mission files: the map, the robots, the planning settings. No policy code: the monitor reads missions.
+dodge_add_library(NAME config SOURCES config/src/mission.cpp PUBLIC dodge::map)
 
 # Plans as JSON and SVG.
 dodge_add_library(NAME io SOURCES io/src/plan_json.cpp io/src/plan_svg.cpp PUBLIC dodge::plan dodge::route)

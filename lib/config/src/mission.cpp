@@ -19,7 +19,7 @@
 #include "dodge/core/yaml_support.hpp"
 #include "dodge/core/error.hpp"
 #include "dodge/core/hash.hpp"
-#include "dodge/policy/policy_file.hpp"
+#include "dodge/core/paths.hpp"
 
 namespace dodge::config {
 namespace {
@@ -215,7 +215,7 @@ fs::path readPolicy(const YamlMap& top, const fs::path& base_dir) {
     if (!node.IsNull() && !node.IsScalar()) top.failValue("policy");
     if (node.IsScalar() && !node.Scalar().empty()) return resolved(node.Scalar(), base_dir);
   }
-  return policy::defaultPolicyPath();
+  return defaultPolicyPath();
 }
 
 // An optional section; absent or empty, it is an empty map, so every key takes its default.

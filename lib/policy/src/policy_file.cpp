@@ -198,9 +198,4 @@ LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
 
 LoadedPolicy loadPolicy(const std::filesystem::path& path) { return decodePolicy(readTensorFile(path), path.string()); }
 
-std::filesystem::path defaultPolicyPath() {
-  if (const char* env = std::getenv("DODGE_POLICY"); env != nullptr && *env != '\0') return env;
-  return std::filesystem::path(DODGE_SOURCE_DIR) / "configs" / "policy" / "dodge.policy";
-}
-
 }  // namespace dodge::policy

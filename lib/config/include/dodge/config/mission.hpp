@@ -16,7 +16,7 @@
 //     - id: 1                  #   taken to the cell holding it, CellGrid::cellAt)
 //       start: {pose: [27.5, 16.5]}
 //   policy: ../policy/dodge.policy  # optional, relative to the mission's folder; absent or empty:
-//                              #   policy::defaultPolicyPath(). Not read here (see missionHash).
+//                              #   dodge::defaultPolicyPath(). Not read here (see missionHash).
 //   planning:                  # optional, as are all its keys
 //     lookahead: 2             #   f of heuristic guidance, eq. (10): an integer in 0..10
 //     gamma: 0.2               #   gamma of eq. (10): a number in [0, 1]
@@ -92,7 +92,7 @@ struct Mission {
   std::optional<map::TerrainSpec> terrain;  // map.terrain (robots 0: the starts are the mission's)
   map::CellGrid grid;                       // the loaded or generated map
   std::vector<map::RobotStart> robots;      // sorted by id; starts checked against `grid`
-  std::filesystem::path policy;             // resolved; policy::defaultPolicyPath() when not given
+  std::filesystem::path policy;             // resolved; defaultPolicyPath() when not given
   PlanningOptions planning;
   TimingOptions timing;
   ExecutionOptions execution;

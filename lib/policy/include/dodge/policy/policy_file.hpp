@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "dodge/core/paths.hpp"
 #include "dodge/policy/policy_net.hpp"
 #include "dodge/policy/tensor_file.hpp"
 
@@ -35,8 +36,7 @@ std::vector<Tensor> paramsToTensors(const PolicyParams<float>& params, const std
 void tensorsToParams(const TensorFile& file, const std::string& prefix, const std::string& source,
                      PolicyParams<float>& params);
 
-// The default policy file: $DODGE_POLICY if set, else configs/policy/dodge.policy of the source
-// tree this binary was built from.
-std::filesystem::path defaultPolicyPath();
+// The default policy file (dodge/core/paths.hpp).
+using dodge::defaultPolicyPath;
 
 }  // namespace dodge::policy
