@@ -30,6 +30,6 @@ int main(int argc, char** argv) {
     return dodge::agent::kExitError;
   } catch (const std::exception& e) {
     std::cerr << "dodge-agent: internal error: " << e.what() << "\n";
-    return dodge::agent::kExitError;
+    return dodge::agent::kExitInternal;
   }
 }

@@ -59,7 +59,7 @@ dodge_add_library(NAME policy
 dodge_add_library(NAME planners SOURCES planners/src/registry.cpp PUBLIC dodge::policy)
 
 # Mission files: the map, the robots, the planning settings. No policy code: the monitor reads missions.
-dodge_add_library(NAME config SOURCES config/src/mission.cpp PUBLIC dodge::map)
+dodge_add_library(NAME config SOURCES config/src/mission.cpp PUBLIC dodge::map dodge::plan)
 
 # Plans as JSON and SVG.
 dodge_add_library(NAME io SOURCES io/src/plan_json.cpp io/src/plan_svg.cpp PUBLIC dodge::plan dodge::route)

@@ -30,6 +30,6 @@ int main(int argc, char** argv) {
     return dodge::monitor::kExitIncomplete;
   } catch (const std::exception& e) {
     std::cerr << "dodge-monitor: internal error: " << e.what() << "\n";
-    return dodge::monitor::kExitIncomplete;
+    return dodge::monitor::kExitInternal;
   }
 }

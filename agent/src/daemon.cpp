@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -40,8 +41,8 @@ const char* const kAgentUsage =
     "\n"
     "exit status: 0 done; 1 bad input or DDS failure; 2 bad command line; 3 not every robot of\n"
     "the mission heard within timing.start_timeout_s; 4 declared dead by the fleet (it was\n"
-    "silent too long, or restarted), so it took no more cells; 128+N stopped by signal N before\n"
-    "the end.\n";
+    "silent too long, or restarted), so it took no more cells; 70 internal error; 128+N stopped\n"
+    "by signal N before the end.\n";
 
 std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv) {
   const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile", "--threads"},
@@ -52,7 +53,8 @@ std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv)
   if (!mission) throw UsageError("dodge-agent: --mission: expected a mission file, found nothing\nhint: dodge-agent --help");
   o.mission = *mission;
   if (!args.value("--id")) throw UsageError("dodge-agent: --id: expected this robot's id, found nothing");
-  o.id = static_cast<int>(args.integer("--id", 0, 19, -1));
+  // The range the policy allows (its C_l) is checked once the policy is loaded.
+  o.id = static_cast<int>(args.integer("--id", 0, std::numeric_limits<int>::max(), -1));
   o.domain = static_cast<int>(args.integer("--domain", 0, 232, 0));
   o.out_dir = args.valueOr("--out", "out");
   o.threads = static_cast<int>(args.integer("--threads", 1, 256, 1));
@@ -79,115 +81,171 @@ std::string idList(const std::vector<int>& ids) {
 
 }  // namespace
 
+namespace {
+
+// One daemon's run: the mission, policy and DDS node it was started with, the robot wired to
+// them, and the steps of its loop. runAgent below drives it.
+class AgentRun {
+ public:
+  AgentRun(const AgentOptions& options, std::ostream& out)
+      : options_(options),
+        log_(out),
+        mission_(config::loadMission(options.mission)),
+        hash_(config::missionHash(mission_)),
+        loaded_(loadChecked(mission_, options.id)),
+        me_("robot " + std::to_string(options.id) + ": "),
+        node_(options.domain, "dodge-agent " + std::to_string(options.id), DdsRole::robot,
+              selectDdsProfile(options.dds_profile, defaultLoopbackProfile())),
+        incarnation_(newIncarnation()),
+        robot_(mission_, hash_, options.id, incarnation_,
+               std::make_unique<PolicyChooser>(loaded_, missionReplica(mission_, loaded_->config.envConfig(false)),
+                                               indexOf(mission_, options.id), mission_.planning, options.threads),
+               node_, [this](const policy::CoverageEnv& env, int index) -> std::unique_ptr<ChoicePolicy> {
+                 return std::make_unique<PolicyChooser>(loaded_, env, index, mission_.planning, options_.threads);
+               }) {
+    node_.setLogSink([this](std::string_view line) { log_.line(me_ + std::string(line)); });
+    robot_.setLogSink([this](std::string_view line) { log_.line(line); });
+    std::ostringstream hello;
+    hello << me_ << "mission " << mission_.source << " (hash " << std::hex << hash_ << std::dec << "), "
+          << mission_.robots.size() << " robots, " << mission_.grid.rows() << "x" << mission_.grid.cols()
+          << " cells; domain " << options.domain << ", " << node_.transportSummary() << "; incarnation "
+          << incarnation_;
+    log_.line(hello.str());
+  }
+
+  // Until the mission ends for this robot; returns its exit status.
+  int run(const std::atomic<int>& stop_signal) {
+    const auto started = Clock::now();
+    phase_ = robot_.phase();
+    robot_.tick(started);
+    while (true) {
+      if (const int sig = stop_signal.load(); sig != 0) return stopBySignal(sig);
+      // Wake at least every few milliseconds for heartbeats and driving; a message wakes at once.
+      inbox_.clear();
+      node_.wait(inbox_, std::chrono::milliseconds(5));
+      const auto now = Clock::now();
+      for (const Message& m : inbox_) robot_.receive(m, now);
+      robot_.tick(now);
+      if (robot_.phase() != phase_) {
+        if (const auto status = onPhaseChange(now)) return *status;
+      }
+      if (phase_ == RobotPhase::joining && now - started > std::chrono::seconds(mission_.timing.start_timeout_s)) {
+        return startTimedOut(now);
+      }
+      if (finished_at_ && robot_.fleetSettled(now)) return fleetDone();
+    }
+  }
+
+ private:
+  static std::shared_ptr<const policy::LoadedPolicy> loadChecked(const config::Mission& mission, int id) {
+    if (config::findRobot(mission, id) == nullptr) {
+      throw InputError(mission.source + ": robots: no robot with id " + std::to_string(id) +
+                       "\nhint: --id must be one of the mission's robot ids");
+    }
+    auto loaded = std::make_shared<const policy::LoadedPolicy>(policy::loadPolicy(mission.policy));
+    if (id >= loaded->config.max_robots) {
+      throw InputError(loaded->source + ": the policy handles robot ids 0.." + std::to_string(loaded->config.max_robots - 1) +
+                       " (C_l), found --id " + std::to_string(id) +
+                       "\nhint: give the robot a smaller id in the mission, or use a policy trained for more robots");
+    }
+    return loaded;
+  }
+
+  static int indexOf(const config::Mission& mission, int id) {
+    int index = 0;
+    while (mission.robots[static_cast<std::size_t>(index)].id != id) ++index;
+    return index;
+  }
+
+  int stopBySignal(int sig) {
+    node_.flush(kFlushTimeout);
+    robot_.leave(Clock::now());
+    log_.line(me_ + "stopped by signal " + std::to_string(sig) + " while " + std::string(toString(robot_.phase())) +
+              "; announced leaving");
+    return robot_.phase() == RobotPhase::finished ? kExitOk : kExitSignalBase + sig;
+  }
+
+  // A new route is logged and written; death and the end of the route are acted on. Returns the
+  // exit status when the run ends here.
+  std::optional<int> onPhaseChange(Clock::time_point now) {
+    phase_ = robot_.phase();
+    if (robot_.executor() != nullptr && route_epoch_ != robot_.executor()->plan().epoch) writeRoute();
+    if (phase_ != RobotPhase::finished) finished_at_.reset();
+    if (phase_ == RobotPhase::dead) {
+      node_.flush(kFlushTimeout);
+      robot_.leave(Clock::now());
+      log_.line(me_ + "declared dead by the fleet: takes no cells; leaving");
+      return kExitDeclaredDead;
+    }
+    if (phase_ == RobotPhase::finished) {
+      finished_at_ = now;
+      log_.line(me_ + "route driven (" + std::to_string(robot_.executor()->covered()) + " mini-cells); dropped messages: " +
+                robot_.protocol().rejections().summary() + "; failed writes: " + node_.failedWrites() +
+                "; waiting for the fleet to finish");
+    }
+    return std::nullopt;
+  }
+
+  void writeRoute() {
+    const Executor& ex = *robot_.executor();
+    route_epoch_ = ex.plan().epoch;
+    std::ostringstream planned;
+    if (*route_epoch_ == 0) {
+      const double seconds = std::chrono::duration<double>(*robot_.planningEnded() - *robot_.planningStarted()).count();
+      planned << me_ << "planned in " << seconds << " s: ";
+    } else {
+      planned << me_ << "re-planned epoch " << *route_epoch_ << ": ";
+    }
+    planned << robot_.protocol().appliedTurns() << " turns, " << ex.plan().subarea_cells.size() << " cells, route of "
+            << ex.plan().route.size() << " mini-cells; replica digest " << std::hex << ex.plan().replica_digest << std::dec
+            << ", peers' digests differing " << robot_.protocol().digestMismatches();
+    log_.line(planned.str());
+    // Epoch 0's route is route-K.csv; a re-planned one route-K-epochE.csv.
+    const std::string suffix = *route_epoch_ == 0 ? "" : "-epoch" + std::to_string(*route_epoch_);
+    const auto path = options_.out_dir / ("route-" + std::to_string(options_.id) + suffix + ".csv");
+    std::filesystem::create_directories(options_.out_dir);
+    const route::RobotRoute routes[] = {{options_.id, ex.route()}};
+    route::writeRoutesCsvFile(path, mission_.grid, routes);
+    log_.line(me_ + "route written to " + path.string());
+  }
+
+  int startTimedOut(Clock::time_point now) {
+    node_.flush(kFlushTimeout);
+    robot_.leave(now);
+    log_.line(me_ + "not every robot heard within " + std::to_string(mission_.timing.start_timeout_s) +
+              " s (timing.start_timeout_s); missing: " + idList(robot_.protocol().unheardRobots()) +
+              "; dropped messages: " + robot_.protocol().rejections().summary());
+    return kExitStartTimeout;
+  }
+
+  int fleetDone() {
+    // The last progress must reach the monitor before this robot says it leaves.
+    if (!node_.flush(kFlushTimeout)) log_.line(me_ + "some readers did not acknowledge the last messages in time");
+    robot_.leave(Clock::now());
+    log_.line(me_ + "fleet done; leaving");
+    return kExitOk;
+  }
+
+  const AgentOptions& options_;
+  TimedLog log_;
+  const config::Mission mission_;
+  const std::uint64_t hash_;
+  const std::shared_ptr<const policy::LoadedPolicy> loaded_;
+  const std::string me_;
+  DdsNode node_;
+  const std::uint64_t incarnation_;
+  Robot robot_;
+  RobotPhase phase_{};
+  std::vector<Message> inbox_;
+  std::optional<Clock::time_point> finished_at_;
+  std::optional<std::uint32_t> route_epoch_;  // of the route last written
+};
+
+}  // namespace
+
 int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, std::ostream& out) {
-  TimedLog log(out);
-  const config::Mission mission = config::loadMission(options.mission);
-  if (config::findRobot(mission, options.id) == nullptr) {
-    throw InputError(mission.source + ": robots: no robot with id " + std::to_string(options.id) +
-                     "\nhint: --id must be one of the mission's robot ids");
-  }
-  const std::uint64_t hash = config::missionHash(mission);
-  auto loaded = std::make_shared<const policy::LoadedPolicy>(policy::loadPolicy(mission.policy));
-  const std::string me = "robot " + std::to_string(options.id) + ": ";
-
-  const DdsProfileChoice profile = selectDdsProfile(options.dds_profile, defaultLoopbackProfile());
-  DdsNode node(options.domain, "dodge-agent " + std::to_string(options.id), DdsRole::robot, profile);
-  node.setLogSink([&](std::string_view line) { log.line(me + std::string(line)); });
-  const std::uint64_t incarnation = newIncarnation();
-
-  const policy::CoverageEnv start_env = missionReplica(mission, loaded->config.envConfig(false));
-  int my_index = 0;
-  while (mission.robots[static_cast<std::size_t>(my_index)].id != options.id) ++my_index;
-  Robot robot(mission, hash, options.id, incarnation,
-              std::make_unique<PolicyChooser>(loaded, start_env, my_index, mission.planning, options.threads), node,
-              [&](const policy::CoverageEnv& env, int index) -> std::unique_ptr<ChoicePolicy> {
-                return std::make_unique<PolicyChooser>(loaded, env, index, mission.planning, options.threads);
-              });
-  robot.setLogSink([&](std::string_view line) { log.line(line); });
-
-  std::ostringstream hello;
-  hello << me << "mission " << mission.source << " (hash " << std::hex << hash << std::dec << "), "
-        << mission.robots.size() << " robots, " << mission.grid.rows() << "x" << mission.grid.cols()
-        << " cells; domain " << options.domain << ", " << node.transportSummary() << "; incarnation " << incarnation;
-  log.line(hello.str());
-
-  const auto started = Clock::now();
-  const auto start_timeout = std::chrono::seconds(mission.timing.start_timeout_s);
-  RobotPhase phase = robot.phase();
-  std::vector<Message> inbox;
-  std::optional<Clock::time_point> finished_at;
-  std::optional<std::uint32_t> route_epoch;  // of the route last written
-  robot.tick(started);
-  while (true) {
-    if (const int sig = stop_signal.load(); sig != 0) {
-      node.flush(kFlushTimeout);
-      robot.leave(Clock::now());
-      log.line(me + "stopped by signal " + std::to_string(sig) + " while " + std::string(toString(robot.phase())) +
-               "; announced leaving");
-      return robot.phase() == RobotPhase::finished ? kExitOk : kExitSignalBase + sig;
-    }
-    // Wake at least every few milliseconds for heartbeats and driving; a message wakes at once.
-    inbox.clear();
-    node.wait(inbox, std::chrono::milliseconds(5));
-    auto now = Clock::now();
-    for (const Message& m : inbox) robot.receive(m, now);
-    robot.tick(now);
-
-    if (robot.phase() != phase) {
-      phase = robot.phase();
-      if (robot.executor() != nullptr && route_epoch != robot.executor()->plan().epoch) {
-        const Executor& ex = *robot.executor();
-        route_epoch = ex.plan().epoch;
-        std::ostringstream planned;
-        if (*route_epoch == 0) {
-          const double seconds = std::chrono::duration<double>(*robot.planningEnded() - *robot.planningStarted()).count();
-          planned << me << "planned in " << seconds << " s: ";
-        } else {
-          planned << me << "re-planned epoch " << *route_epoch << ": ";
-        }
-        planned << robot.protocol().appliedTurns() << " turns, " << ex.plan().subarea_cells.size()
-                << " cells, route of " << ex.plan().route.size() << " mini-cells; replica digest " << std::hex
-                << ex.plan().replica_digest << std::dec << ", peers' digests differing "
-                << robot.protocol().digestMismatches();
-        log.line(planned.str());
-        // Epoch 0's route is route-K.csv; a re-planned one route-K-epochE.csv.
-        const std::string suffix = *route_epoch == 0 ? "" : "-epoch" + std::to_string(*route_epoch);
-        const auto path = options.out_dir / ("route-" + std::to_string(options.id) + suffix + ".csv");
-        std::filesystem::create_directories(options.out_dir);
-        const route::RobotRoute routes[] = {{options.id, ex.route()}};
-        route::writeRoutesCsvFile(path, mission.grid, routes);
-        log.line(me + "route written to " + path.string());
-      }
-      if (phase != RobotPhase::finished) finished_at.reset();
-      if (phase == RobotPhase::dead) {
-        node.flush(kFlushTimeout);
-        robot.leave(Clock::now());
-        log.line(me + "declared dead by the fleet: takes no cells; leaving");
-        return kExitDeclaredDead;
-      }
-      if (phase == RobotPhase::finished) {
-        finished_at = now;
-        log.line(me + "route driven (" + std::to_string(robot.executor()->covered()) + " mini-cells); dropped messages: " +
-                 robot.protocol().rejections().summary() + "; failed writes: " + node.failedWrites() +
-                 "; waiting for the fleet to finish");
-      }
-    }
-    if (phase == RobotPhase::joining && now - started > start_timeout) {
-      node.flush(kFlushTimeout);
-      robot.leave(now);
-      log.line(me + "not every robot heard within " + std::to_string(mission.timing.start_timeout_s) +
-               " s (timing.start_timeout_s); missing: " + idList(robot.protocol().unheardRobots()) +
-               "; dropped messages: " + robot.protocol().rejections().summary());
-      return kExitStartTimeout;
-    }
-    if (finished_at && robot.fleetSettled(now)) {
-      // The last progress must reach the monitor before this robot says it leaves.
-      if (!node.flush(kFlushTimeout)) log.line(me + "some readers did not acknowledge the last messages in time");
-      robot.leave(Clock::now());
-      log.line(me + "fleet done; leaving");
-      return kExitOk;
-    }
-  }
+  AgentRun run(options, out);
+  return run.run(stop_signal);
 }
 
 }  // namespace dodge::agent

@@ -13,7 +13,7 @@ bool PlanRecorder::recordIfPlanned(const Protocol& protocol, FleetLedger& ledger
   const policy::CoverageEnv& replica = protocol.replica();
   plan::Partition partition = replica.partition();
   plan::runPostPass(replica.grid(), protocol.problem().starts, partition,
-                    plan::PostPass{!mission_->planning.keep_overlap, mission_->planning.balance});
+                    mission_->planning.post_pass);
   std::vector<std::vector<map::CellId>> subareas;
   for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
   ledger.recordPlan(protocol.problem(), subareas);

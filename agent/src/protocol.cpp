@@ -59,7 +59,7 @@ namespace {
 const config::Mission& checkedMission(const config::Mission& mission, int my_id) {
   if (config::robotIndex(mission, my_id) < 0) {
     throw InputError(mission.source + ": robots: no robot with id " + std::to_string(my_id) +
-                     "\nhint: --id must be one of the mission's robot ids");
+                     "\nhint: this robot's id must be one of the mission's robot ids");
   }
   return mission;
 }

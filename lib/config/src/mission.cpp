@@ -235,8 +235,8 @@ PlanningOptions readPlanning(const YamlMap& top) {
   }
   if (section.has("greedy")) planning.greedy = section.boolean("greedy");
   if (section.has("seed")) planning.seed = section.unsignedInteger("seed");
-  if (section.has("keep_overlap")) planning.keep_overlap = section.boolean("keep_overlap");
-  if (section.has("balance")) planning.balance = section.boolean("balance");
+  if (section.has("keep_overlap")) planning.post_pass.trim = !section.boolean("keep_overlap");
+  if (section.has("balance")) planning.post_pass.balance = section.boolean("balance");
   return planning;
 }
 
@@ -421,8 +421,8 @@ std::uint64_t missionHash(const Mission& mission) {
   h.f64(mission.planning.gamma);
   h.u64(mission.planning.greedy ? 1 : 0);
   h.u64(mission.planning.seed);
-  h.u64(mission.planning.keep_overlap ? 1 : 0);
-  h.u64(mission.planning.balance ? 1 : 0);
+  h.u64(mission.planning.post_pass.trim ? 0 : 1);  // keep_overlap, as the hash always had it
+  h.u64(mission.planning.post_pass.balance ? 1 : 0);
   h.text("timing");
   h.i64(mission.timing.heartbeat_period_ms);
   h.i64(mission.timing.dead_after_ms);
@@ -477,8 +477,8 @@ std::string formatMission(const Mission& mission) {
   out << "policy: " << quoted(fs::absolute(mission.policy).lexically_normal().generic_string()) << "\n";
   out << "planning: {lookahead: " << mission.planning.lookahead << ", gamma: " << exactNumber(mission.planning.gamma)
       << ", greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed
-      << ", keep_overlap: " << (mission.planning.keep_overlap ? "true" : "false")
-      << ", balance: " << (mission.planning.balance ? "true" : "false") << "}\n";
+      << ", keep_overlap: " << (mission.planning.post_pass.trim ? "false" : "true")
+      << ", balance: " << (mission.planning.post_pass.balance ? "true" : "false") << "}\n";
   out << "timing: {heartbeat_period_ms: " << mission.timing.heartbeat_period_ms
       << ", dead_after_ms: " << mission.timing.dead_after_ms << ", start_timeout_s: " << mission.timing.start_timeout_s
       << "}\n";

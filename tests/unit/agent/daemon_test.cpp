@@ -4,8 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <fstream>
+#include <sstream>
 
 #include "dodge/core/error.hpp"
+#include "dodge/core/rng.hpp"
+#include "dodge/map/terrain.hpp"
+#include "dodge/policy/policy_file.hpp"
+#include "temp_dir.hpp"
 #include "dodge/monitor/monitor_app.hpp"
 
 namespace dodge::agent {
@@ -37,13 +44,49 @@ TEST(AgentArgs, ParsesEveryOption) {
 TEST(AgentArgs, MistakesAreNamed) {
   EXPECT_EQ(usageError({"--id", "1"}), "dodge-agent: --mission: expected a mission file, found nothing\nhint: dodge-agent --help");
   EXPECT_EQ(usageError({"--mission", "m.yaml"}), "dodge-agent: --id: expected this robot's id, found nothing");
-  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "20"}), "dodge-agent: --id: expected an integer in [0, 19], found '20'");
+  EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "-1"}),
+            "dodge-agent: --id: expected an integer in [0, 2147483647], found '-1'");
+  // Past the shipped policy's 20 robots: what the mission's policy allows is checked later.
+  EXPECT_EQ(parseAgentArgs({"--mission", "m.yaml", "--id", "25"})->id, 25);
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--domain", "233"}),
             "dodge-agent: --domain: expected an integer in [0, 232], found '233'");
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--threads", "0"}),
             "dodge-agent: --threads: expected an integer in [1, 256], found '0'");
   EXPECT_EQ(usageError({"--mission", "m.yaml", "--id", "1", "--speed", "3"}),
             "dodge-agent: unknown option '--speed'\nhint: dodge-agent --help lists the options");
+}
+
+// The ids a robot may have are the policy's occupancy slots (C_l), not a number fixed here.
+TEST(Agent, AnIdBeyondThePolicysCapacityIsNamedBeforeAnythingStarts) {
+  const testing_support::TempDir dir;
+  policy::PolicyConfig c;
+  c.d = 16;
+  c.d_ff = 16;
+  c.max_robots = 4;
+  Rng rng(1);
+  policy::PolicyParams<float> p;
+  p.initialize(c, rng);
+  policy::savePolicy(dir.file("small.policy"), c, p);
+  const map::Terrain t = map::generateTerrain({8, 8, 3, 2});
+  std::string yaml = "map:\n  terrain: {rows: 8, cols: 8, seed: 3}\npolicy: small.policy\nrobots:\n";
+  for (int k = 0; k < 2; ++k) {
+    const map::Cell cell = t.grid.cell(t.starts[static_cast<std::size_t>(k)]);
+    yaml += "  - {id: " + std::to_string(k * 5) + ", start: {cell: [" + std::to_string(cell.row) + ", " +
+            std::to_string(cell.col) + "]}}\n";
+  }
+  std::ofstream(dir.file("m.yaml")) << yaml;
+  AgentOptions o;
+  o.mission = dir.file("m.yaml");
+  o.id = 5;
+  const std::atomic<int> stop{0};
+  std::ostringstream log;
+  try {
+    runAgent(o, stop, log);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("small.policy: the policy handles robot ids 0..3 (C_l), found --id 5"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(MonitorArgs, ParsesAndNamesMistakes) {

@@ -86,8 +86,7 @@ class RobotPlans : public testing::TestWithParam<PostPassCase> {};
 
 TEST_P(RobotPlans, AFleetPlansDrivesItsRoutesAndCoversEveryMiniCell) {
   config::Mission mission = quickMission();
-  mission.planning.keep_overlap = GetParam().keep_overlap;
-  mission.planning.balance = GetParam().balance;
+  mission.planning.post_pass = plan::PostPass{!GetParam().keep_overlap, GetParam().balance};
   Fleet f(mission);
   f.run(20000);
   std::set<std::pair<int, int>> driven;

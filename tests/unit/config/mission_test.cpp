@@ -145,8 +145,8 @@ TEST(MissionTest, LeftOutKeysTakeTheirDefaults) {
   EXPECT_DOUBLE_EQ(mission.planning.gamma, 0.2);
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);
-  EXPECT_FALSE(mission.planning.keep_overlap);
-  EXPECT_TRUE(mission.planning.balance);
+  EXPECT_TRUE(mission.planning.post_pass.trim);
+  EXPECT_TRUE(mission.planning.post_pass.balance);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 100);
   EXPECT_EQ(mission.timing.dead_after_ms, 1000);
   EXPECT_EQ(mission.timing.start_timeout_s, 30);
@@ -177,8 +177,8 @@ TEST(MissionTest, ReadsEveryOption) {
   EXPECT_DOUBLE_EQ(mission.planning.gamma, 1.0);
   EXPECT_FALSE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 18446744073709551615ULL);
-  EXPECT_TRUE(mission.planning.keep_overlap);
-  EXPECT_FALSE(mission.planning.balance);
+  EXPECT_FALSE(mission.planning.post_pass.trim);
+  EXPECT_FALSE(mission.planning.post_pass.balance);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 250);
   EXPECT_EQ(mission.timing.dead_after_ms, 501);
   EXPECT_EQ(mission.timing.start_timeout_s, 3600);

@@ -12,15 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "dodge/core/exit_status.hpp"
+
 namespace dodge::agent {
 
-// Exit statuses of dodge-agent (also in its --help).
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitError = 1;          // bad mission, policy, profile; DDS set-up failed
-inline constexpr int kExitUsage = 2;          // bad command line
-inline constexpr int kExitStartTimeout = 3;   // not every robot of the mission was heard in time
-inline constexpr int kExitDeclaredDead = 4;   // the fleet declared this robot dead: it took no more cells
-inline constexpr int kExitSignalBase = 128;   // + the signal that stopped it before it finished
+// Exit statuses of dodge-agent (also in its --help), from the one table of dodge/core/exit_status.hpp.
+inline constexpr int kExitOk = exit_status::kOk;
+inline constexpr int kExitError = exit_status::kFailed;                // bad mission, policy, profile; DDS set-up failed
+inline constexpr int kExitUsage = exit_status::kUsage;                 // bad command line
+inline constexpr int kExitStartTimeout = exit_status::kStartTimeout;   // not every robot of the mission was heard in time
+inline constexpr int kExitDeclaredDead = exit_status::kDeclaredDead;   // the fleet declared this robot dead
+inline constexpr int kExitInternal = exit_status::kInternal;           // an unexpected exception: a bug
+inline constexpr int kExitSignalBase = exit_status::kSignalBase;       // + the signal that stopped it before it finished
 
 struct AgentOptions {
   std::filesystem::path mission;

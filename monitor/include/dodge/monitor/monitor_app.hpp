@@ -11,11 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "dodge/core/exit_status.hpp"
+
 namespace dodge::monitor {
 
-inline constexpr int kExitComplete = 0;
-inline constexpr int kExitIncomplete = 1;  // timeout, or the fleet fell silent before coverage was complete
-inline constexpr int kExitUsage = 2;
+// From the one table of dodge/core/exit_status.hpp.
+inline constexpr int kExitComplete = exit_status::kOk;
+inline constexpr int kExitIncomplete = exit_status::kFailed;  // bad input, a timeout, or the fleet fell silent before coverage was complete
+inline constexpr int kExitUsage = exit_status::kUsage;
+inline constexpr int kExitInternal = exit_status::kInternal;  // an unexpected exception: a bug
 
 enum class ViewMode { automatic, tty, plain, none };
 

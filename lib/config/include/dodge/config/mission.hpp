@@ -54,6 +54,7 @@
 #include "dodge/map/cell_grid.hpp"
 #include "dodge/map/map_io.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/plan/post_pass.hpp"
 
 namespace dodge::config {
 
@@ -62,8 +63,7 @@ struct PlanningOptions {
   double gamma = 0.2;      // gamma of eq. (10); [0, 1]
   bool greedy = true;      // greedy decoding; false samples actions seeded by `seed`
   std::uint64_t seed = 1;  // the plan's random choices
-  bool keep_overlap = false;  // true: subareas as the policy chose them; false: plan::trimOverlaps after
-  bool balance = true;        // plan::balanceSubareas after; false: the sizes the policy chose
+  plan::PostPass post_pass;  // keep_overlap: !post_pass.trim; balance: post_pass.balance
 };
 
 struct TimingOptions {

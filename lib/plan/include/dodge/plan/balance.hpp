@@ -16,6 +16,7 @@
 
 #include "dodge/map/cell_grid.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/post_pass.hpp"
 
 namespace dodge::plan {
 
@@ -23,12 +24,6 @@ namespace dodge::plan {
 // Each subarea must be 4-connected and hold starts[k]. Throws std::invalid_argument for a cell off
 // the grid or a starts/subareas count mismatch.
 int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition);
-
-// What a planner does with its subareas after the last round (dodge planner, daemons).
-struct PostPass {
-  bool trim = true;     // trimOverlaps (overlap_trim.hpp)
-  bool balance = true;  // balanceSubareas
-};
 
 struct PostPassResult {
   int trimmed = 0;  // surplus claims removed
