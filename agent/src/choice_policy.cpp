@@ -31,7 +31,7 @@ PolicyChooser::PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded,
       config_(withPlanning(loaded_->config, planning)),
       greedy_(planning.greedy),
       // Each robot samples from its own stream: the seed and its id, so a plan replays exactly.
-      rng_(planning.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(env.id(robot) + 1))),
+      rng_(streamSeed(planning.seed, static_cast<std::uint64_t>(env.id(robot)))),
       net_(config_) {
   net_.setThreads(threads);
   state_.reset(config_.d);

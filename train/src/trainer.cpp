@@ -53,7 +53,7 @@ Scenario drawScenario(Rng& rng, const std::vector<int>& sizes, int robots, int m
 }
 
 Rng episodeRng(std::uint64_t seed, long long episode) {
-  return Rng(seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(episode) + 1);
+  return Rng(seed * kGoldenGamma + static_cast<std::uint64_t>(episode) + 1);
 }
 
 }  // namespace
@@ -187,7 +187,7 @@ BatchStats Trainer::step() {
   int robots = s.robots;
   if (o.mix_sizes && s.robots > o.min_robots) {
     // Drawn from the run seed and the update number: the same run on any thread count.
-    Rng pick(o.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(s.update + 1)));
+    Rng pick(streamSeed(o.seed, static_cast<std::uint64_t>(s.update)));
     robots = o.min_robots + static_cast<int>(pick.below(static_cast<std::uint64_t>(s.robots - o.min_robots + 1)));
   }
   const auto team = static_cast<std::size_t>(robots);

@@ -10,6 +10,15 @@
 
 namespace dodge {
 
+// 2^64 / golden ratio, SplitMix64's increment: multiplying consecutive integers by it spreads
+// them over all 64 bits, so seeds derived from one run seed and an index do not collide.
+inline constexpr std::uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ULL;
+
+// The seed of stream `index` (a robot's id, an update number) of a run seeded `seed`.
+constexpr std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t index) {
+  return seed ^ (kGoldenGamma * (index + 1));
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed);
