@@ -29,6 +29,7 @@ add_library(dodge_common
   src/plan/balance.cpp
   src/io/plan_json.cpp
   src/io/plan_svg.cpp
+  src/policy/decision_step.cpp
   src/policy/environment.cpp
   src/policy/episode.cpp
   src/policy/layers.cpp

@@ -17,6 +17,7 @@ dodge_add_gtest(suite_test SOURCES unit/bench/suite_test.cpp LIBS dodge::bench_s
 dodge_add_gtest(layers_test SOURCES unit/policy/layers_test.cpp LIBS dodge::common)
 dodge_add_gtest(environment_test SOURCES unit/policy/environment_test.cpp LIBS dodge::common)
 dodge_add_gtest(tensor_file_test SOURCES unit/policy/tensor_file_test.cpp LIBS dodge::common)
+dodge_add_gtest(decision_step_test SOURCES unit/policy/decision_step_test.cpp LIBS dodge::common)
 dodge_add_gtest(episode_test SOURCES unit/policy/episode_test.cpp LIBS dodge::common)
 dodge_add_gtest(worker_pool_test SOURCES unit/policy/worker_pool_test.cpp LIBS dodge::common)
 dodge_add_gtest(policy_file_test SOURCES unit/policy/policy_file_test.cpp LIBS dodge::common)

@@ -1,7 +1,5 @@
 #include "dodge/agent/choice_policy.hpp"
 
-#include "dodge/policy/episode.hpp"
-
 namespace dodge::agent {
 
 ChoicePolicy::~ChoicePolicy() = default;
@@ -32,35 +30,25 @@ PolicyChooser::PolicyChooser(std::shared_ptr<const policy::LoadedPolicy> loaded,
       greedy_(planning.greedy),
       // Each robot samples from its own stream: the seed and its id, so a plan replays exactly.
       rng_(streamSeed(planning.seed, static_cast<std::uint64_t>(env.id(robot)))),
-      net_(config_) {
-  net_.setThreads(threads);
+      step_(config_) {
+  step_.net().setThreads(threads);
   state_.reset(config_.d);
-  fed_.resize(config_.featureDim());
-  node_features_.resize(static_cast<std::size_t>(config_.featureDim()));
   feed(env, env.start(robot));  // T_i^0: the initial node
 }
 
 void PolicyChooser::feed(const policy::CoverageEnv& env, int node) {
-  env.nodeFeatures(robot_, node, node_features_);
-  for (int k = 0; k < fed_.size(); ++k) fed_(k) = node_features_[static_cast<std::size_t>(k)];
-  net_.subareaStep(loaded_->params, fed_, state_, next_, cache_, input_);
-  std::swap(state_, next_);
+  step_.feed(loaded_->params, env, robot_, node, state_, next_);
+  std::swap(state_, next_.state);
 }
 
 int PolicyChooser::choose(const policy::CoverageEnv& env, int robot) {
-  policy::observe(env, robot, config_.use_hg, obs_);
-  net_.forward(loaded_->params, obs_, state_.c);
-  const auto p = net_.probs();
-  const int lazy = obs_.lazyAction();
-  // The forced-expansion rule of EpisodeRunner::play (deployment).
-  const bool force = lazy_streak_ >= env.robots() && lazy > 0;
-  const int action = policy::pickAction<float>(p, lazy, force, greedy_ ? policy::Decoding::kGreedy : policy::Decoding::kSample,
-                                               &rng_);
+  const policy::Decoding decoding = greedy_ ? policy::Decoding::kGreedy : policy::Decoding::kSample;
+  const int action = step_.decide(loaded_->params, env, robot, state_.c, forced_, decoding, &rng_, obs_);
   return obs_.node(action, env.lazyNode());
 }
 
 void PolicyChooser::observe(const policy::CoverageEnv& env, int robot, int node) {
-  lazy_streak_ = node == env.lazyNode() ? lazy_streak_ + 1 : 0;
+  forced_.record(node == env.lazyNode());
   if (robot == robot_) feed(env, node);
 }
 

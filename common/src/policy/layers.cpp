@@ -432,8 +432,8 @@ void maskedSoftmaxForward(VectorIn<T> logits, RowList allowed, VectorOut<T> p) {
     p(j) = std::exp(logits(j) - top);
     sum += p(j);
   }
-  const T inv = T(1) / sum;
-  for (int j : allowed) p(j) *= inv;
+  // Divided, not multiplied by 1 / sum: one rounding per probability, the policy as trained.
+  for (int j : allowed) p(j) /= sum;
 }
 
 template <typename T>

@@ -6,7 +6,7 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
-#include "dodge/policy/episode.hpp"
+#include "dodge/policy/decision_step.hpp"
 
 namespace dodge::policy {
 namespace {
@@ -39,37 +39,33 @@ Replay replay(const PolicyConfig& config, const PolicyParams<float>& params, con
   std::vector<int> ids;
   for (int k = 0; k < kTestRobots; ++k) ids.push_back((5 * k + 2) % config.max_robots);
   CoverageEnv env(t.grid, t.starts, ids, config.envConfig(false));
-  PolicyNet<float> net(config);
+  DecisionStep<float> step(config);
   Observation<float> obs;
   std::vector<LstmState<float>> state(static_cast<std::size_t>(kTestRobots));
-  LstmState<float> zero;
-  zero.reset(config.d);
-  LstmCache<float> cache;
-  RowVector<float> input;
-  RowVector<float> fed(config.featureDim());
-  std::vector<float> f(static_cast<std::size_t>(config.featureDim()));
+  SubareaStep<float> next;
   const auto feedNode = [&](int robot, int node) {
-    env.nodeFeatures(robot, node, f);
-    for (int k = 0; k < config.featureDim(); ++k) fed(k) = f[static_cast<std::size_t>(k)];
-    LstmState<float> next;
-    net.subareaStep(params, fed, state[static_cast<std::size_t>(robot)].h.size() ? state[static_cast<std::size_t>(robot)] : zero,
-                    next, cache, input);
-    state[static_cast<std::size_t>(robot)] = next;
+    auto& s = state[static_cast<std::size_t>(robot)];
+    step.feed(params, env, robot, node, s, next);
+    s = next.state;
   };
-  for (int r = 0; r < kTestRobots; ++r) feedNode(r, env.start(r));
+  for (int r = 0; r < kTestRobots; ++r) {
+    state[static_cast<std::size_t>(r)].reset(config.d);
+    feedNode(r, env.start(r));
+  }
+  const ForcedExpansion never(false);  // the vectors were recorded without the rule
   Replay out;
   for (int d = 0; d < kTestDecisions && !env.done(); ++d) {
     const int robot = env.currentRobot();
-    observe(env, robot, config.use_hg, obs);
-    net.forward(params, obs, state[static_cast<std::size_t>(robot)].c);
-    const auto p = net.probs();
+    const RowVectorIn<float> query = state[static_cast<std::size_t>(robot)].c;
     int action = 0;
     if (forced != nullptr) {
+      step.evaluate(params, env, robot, query, obs);
       action = static_cast<int>((*forced)[static_cast<std::size_t>(d)]);
-      if (action < 0 || action >= p.size()) action = obs.lazyAction();
+      if (action < 0 || action >= obs.actions()) action = obs.lazyAction();
     } else {
-      action = pickAction<float>(p, obs.lazyAction(), false, Decoding::kGreedy, nullptr);
+      action = step.decide(params, env, robot, query, never, Decoding::kGreedy, nullptr, obs);
     }
+    const auto p = step.probs();
     for (int k = 0; k < kProbsPerDecision; ++k) out.probs.push_back(k < p.size() ? p(k) : -1.0F);
     out.actions.push_back(static_cast<float>(action));
     const int node = obs.node(action, env.lazyNode());
@@ -151,7 +147,7 @@ void savePolicy(const std::filesystem::path& path, const PolicyConfig& config, c
 LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
   if (field(file, "kind", source) != 1) {
     throw InputError(source + ": field 'kind': expected 1 (a trained policy), found " + std::to_string(field(file, "kind", source)) +
-                     "\nhint: a training checkpoint is not a policy; export one with dodge train --export");
+                     "\nhint: a training checkpoint is not a policy; a training run writes its policy beside it, as policy.bin");
   }
   LoadedPolicy out;
   out.source = source;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -143,6 +144,8 @@ void PolicyNet<T>::sizeFor(Index nodes, Index rows) {
     }
     logits_.resize(nodes + 1);
     probs_.resize(nodes + 1);
+    all_actions_.resize(static_cast<std::size_t>(nodes) + 1);
+    std::iota(all_actions_.begin(), all_actions_.end(), 0);
     by_bucket_.clear();
     nodes_ = nodes;
   }
@@ -193,13 +196,7 @@ void PolicyNet<T>::forward(const PolicyParams<T>& p, const Observation<T>& obs, 
     logits_(k) = gamma * own + (T(1) - gamma) * sum / static_cast<T>(b1 - b0);
   }
   logits_(k_count) = rows_->scores(obs.lazy_row);  // no guidance on the lazy node
-  const T top = logits_.head(actions_).maxCoeff();
-  T total = 0;
-  for (Index k = 0; k < actions_; ++k) {
-    probs_(k) = std::exp(logits_(k) - top);
-    total += probs_(k);
-  }
-  probs_.head(actions_) /= total;
+  maskedSoftmaxForward<T>(logits_.head(actions_), actionList(), probs_.head(actions_));  // eq. (11)
 }
 
 template <typename T>

@@ -8,6 +8,7 @@
 
 #include "dodge/config/mission.hpp"
 #include "dodge/core/rng.hpp"
+#include "dodge/policy/decision_step.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/policy_file.hpp"
 #include "dodge/policy/policy_net.hpp"
@@ -44,10 +45,9 @@ class FirstCandidateChooser final : public ChoicePolicy {
   std::vector<int> candidates_;
 };
 
-// The trained DODGE policy for one robot: keeps that robot's subarea-encoder LSTM
-// (fed its start at construction, then its own choices only) and decides with PolicyNet. As in
-// EpisodeRunner::play (deployment), after a whole round of lazy choices with cells uncovered
-// the lazy node is masked out until someone expands, so planning always ends.
+// The trained DODGE policy for one robot: keeps that robot's subarea-encoder LSTM (fed its
+// start at construction, then its own choices only) and decides with policy::DecisionStep, the
+// step training uses, under the same policy::ForcedExpansion rule, so planning always ends.
 class PolicyChooser final : public ChoicePolicy {
  public:
   // `env` is the replica the chooser will be asked about (for the start's features); `robot`
@@ -70,13 +70,11 @@ class PolicyChooser final : public ChoicePolicy {
   policy::PolicyConfig config_;
   bool greedy_;
   Rng rng_;
-  policy::PolicyNet<float> net_;
+  policy::DecisionStep<float> step_;
   policy::Observation<float> obs_;
-  policy::LstmState<float> state_, next_;
-  policy::LstmCache<float> cache_;
-  policy::RowVector<float> input_, fed_;
-  std::vector<float> node_features_;
-  int lazy_streak_ = 0;  // consecutive lazy choices (any robot) while cells are uncovered
+  policy::LstmState<float> state_;
+  policy::SubareaStep<float> next_;
+  policy::ForcedExpansion forced_;
 };
 
 }  // namespace dodge::agent

@@ -10,20 +10,11 @@
 #include <vector>
 
 #include "dodge/core/rng.hpp"
+#include "dodge/policy/decision_step.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/policy_net.hpp"
 
 namespace dodge::policy {
-
-enum class Decoding { kGreedy, kSample };
-
-// The action taken from probabilities `p` over an observation's actions (candidates, then the
-// lazy node at index `lazy_action`): the most probable (ties to the lowest) or one drawn with
-// `rng`. With `force_expand` the lazy node is masked out, the deployment rule after a whole
-// round of lazy choices with cells still uncovered (see EpisodeRunner::play); it needs at least
-// one candidate. Every decision maker (planner, trainer, daemon) picks through this.
-template <typename T>
-int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decoding, Rng* rng);
 
 template <typename T>
 class EpisodeRunner {
@@ -32,9 +23,8 @@ class EpisodeRunner {
 
   // Plays `env` to its end. kSample draws each action from the policy with `rng`; kGreedy takes
   // the most probable one (ties to the lowest action). With `record`, keeps what gradient()
-  // needs. In deployment (no horizon) a round in which every robot chose the lazy node while
-  // cells are still uncovered makes the next robots expand (lazy masked out) until one does,
-  // so an episode always ends.
+  // needs. In deployment (no horizon) the ForcedExpansion rule applies, so an episode always
+  // ends.
   void play(const PolicyParams<T>& params, CoverageEnv& env, Decoding decoding, Rng* rng, bool record);
 
   // Adds to `grad` the gradient of  L = sum_r coef[r] * sum_t -log pi(a_rt)  over the recorded
@@ -46,31 +36,28 @@ class EpisodeRunner {
 
   int decisions() const { return decisions_; }
   int lazyDecisions() const { return lazy_decisions_; }
-  PolicyNet<T>& net() { return net_; }
+  PolicyNet<T>& net() { return step_.net(); }
 
  private:
   struct RobotChain {
-    std::vector<RowVector<T>> fed;       // features fed at each LSTM step
-    std::vector<LstmState<T>> states;    // states[s]: after step s
-    std::vector<LstmCache<T>> caches;    // of step s
-    std::vector<RowVector<T>> inputs;    // embedded input of step s
-    std::vector<int> decisions;          // decision indices of this robot, in order
-    int steps = 0;
+    std::vector<SubareaStep<T>> steps;  // steps[s]: LSTM step s (the start node first)
+    std::vector<int> decisions;         // decision indices of this robot, in order
+    int count = 0;                      // steps used in this episode
   };
   void feed(const PolicyParams<T>& params, RobotChain& chain, const CoverageEnv& env, int robot, int node);
+  // The state before step s of a chain (zeros before the first).
+  const LstmState<T>& before(const RobotChain& chain, std::size_t s) const { return s == 0 ? zero_ : chain.steps[s - 1].state; }
   Observation<T>& observationSlot(int decision);
 
   PolicyConfig config_;
-  PolicyNet<T> net_;
+  DecisionStep<T> step_;
   std::vector<Observation<T>> observations_;  // reused across episodes
   std::vector<int> robot_of_;
   std::vector<int> action_of_;
   std::vector<RobotChain> chains_;
   Observation<T> scratch_obs_;
-  std::vector<float> node_features_;
   LstmState<T> zero_;
   LstmState<T> dstate_, dprev_;
-  Vector<T> dlogits_;
   RowVector<T> dquery_;
   int decisions_ = 0;
   int lazy_decisions_ = 0;

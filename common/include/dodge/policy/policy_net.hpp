@@ -123,6 +123,8 @@ class PolicyNet {
   auto logits() const { return logits_.head(actions_); }
   auto probs() const { return probs_.head(actions_); }
   int actions() const { return static_cast<int>(actions_); }
+  // [actions()] 0, 1, ...: the policy softmaxes over every action of the observation.
+  RowList actionList() const { return {all_actions_.data(), static_cast<std::size_t>(actions_)}; }
 
   // After forward() on the same arguments: dlogits [actions] -> grad +=, dquery +=.
   void backward(const PolicyParams<T>& p, const Observation<T>& obs, RowVectorIn<T> query, VectorIn<T> dlogits,
@@ -157,6 +159,7 @@ class PolicyNet {
   Matrix<T> full_top_;        // [N×d] the last block over every node (rows_only_last_block off)
   Matrix<T> dfull_top_;
   Vector<T> logits_, probs_;  // capacity N + 1, first actions_ used
+  std::vector<int> all_actions_;  // 0 to N
   Index actions_ = 0;
   // backward scratch
   std::vector<Matrix<T>> dh_;

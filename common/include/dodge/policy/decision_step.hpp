@@ -1,0 +1,87 @@
+#pragma once
+// One decision of Algorithm 1 of Liu, Hu, Dong, "Decentralized Coverage Path Planning with
+// Reinforcement Learning and Dual Guidance", the same code for every decision maker: training
+// and the planner (EpisodeRunner), the daemons (agent::PolicyChooser) and the policy file's test
+// vectors. A step observes the shared state as the deciding agent sees it, runs the network with
+// that agent's subarea-encoder cell state as the query (probabilities by eq. 11), and picks an
+// action; its backward is the REINFORCE gradient of that choice (eq. 13).
+
+#include <vector>
+
+#include "dodge/core/rng.hpp"
+#include "dodge/policy/environment.hpp"
+#include "dodge/policy/policy_net.hpp"
+
+namespace dodge::policy {
+
+enum class Decoding { kGreedy, kSample };
+
+// The action taken from probabilities `p` over an observation's actions (candidates, then the
+// lazy node at index `lazy_action`): the most probable (ties to the lowest) or one drawn with
+// `rng`. With `force_expand` the lazy node is masked out (ForcedExpansion); it needs at least
+// one candidate.
+template <typename T>
+int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decoding, Rng* rng);
+
+// The deployment rule that makes planning end: after a whole round of lazy choices (as many in a
+// row as there are robots) with cells still uncovered, the next robots must expand, the lazy
+// node masked out, until one does. Training needs no such rule (its horizon ends the episode),
+// nor do the policy file's test vectors (recorded before the rule could apply): they disable it.
+class ForcedExpansion {
+ public:
+  explicit ForcedExpansion(bool enabled = true) : enabled_(enabled) {}
+  // Told every applied choice, of every robot, in the order applied.
+  void record(bool lazy) { lazy_streak_ = lazy ? lazy_streak_ + 1 : 0; }
+  // Whether the next decision of a team of `robots`, with `candidates` open to it, must expand.
+  bool active(int robots, int candidates) const { return enabled_ && lazy_streak_ >= robots && candidates > 0; }
+
+ private:
+  bool enabled_;
+  int lazy_streak_ = 0;  // consecutive lazy choices while cells are uncovered
+};
+
+// One step of an agent's subarea encoder (section IV-B): the node fed and what came out.
+template <typename T>
+struct SubareaStep {
+  RowVector<T> fed;      // [F] the node's features (all zeros for the lazy node)
+  RowVector<T> input;    // [d] their embedding, the LSTM's input
+  LstmCache<T> cache;
+  LstmState<T> state;    // after this step; its c is the decoder's query
+};
+
+template <typename T>
+class DecisionStep {
+ public:
+  explicit DecisionStep(const PolicyConfig& config);
+
+  // Feeds `node` (as `robot` sees it) to `robot`'s subarea encoder: prev -> step.state.
+  void feed(const PolicyParams<T>& params, const CoverageEnv& env, int robot, int node, const LstmState<T>& prev,
+            SubareaStep<T>& step);
+
+  // Observes `env` for `robot` into `obs` and runs the network with `query`; probs() is then
+  // pi over obs's actions (candidates, then lazy).
+  void evaluate(const PolicyParams<T>& params, const CoverageEnv& env, int robot, RowVectorIn<T> query,
+                Observation<T>& obs);
+  // evaluate(), then the action picked by `decoding` (pickAction), the lazy node masked out
+  // while `rule` is active.
+  int decide(const PolicyParams<T>& params, const CoverageEnv& env, int robot, RowVectorIn<T> query,
+             const ForcedExpansion& rule, Decoding decoding, Rng* rng, Observation<T>& obs);
+  auto probs() const { return net_.probs(); }
+
+  // -coef * log pi(action) on a recorded observation, and its gradient: grad +=, dquery +=.
+  // Re-runs the forward pass, so the network's buffers hold this decision afterwards.
+  T logProbGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query, int action,
+                    T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery);
+  // The same loss alone (for gradient checks).
+  T logProbLoss(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query, int action, T coef);
+
+  PolicyNet<T>& net() { return net_; }
+
+ private:
+  bool use_hg_;
+  PolicyNet<T> net_;
+  std::vector<float> node_features_;
+  Vector<T> dlogits_;
+};
+
+}  // namespace dodge::policy

@@ -1,0 +1,86 @@
+#include "dodge/policy/decision_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dodge::policy {
+
+template <typename T>
+int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decoding, Rng* rng) {
+  const int last = force_expand ? lazy_action - 1 : lazy_action;
+  if (decoding == Decoding::kGreedy) {
+    int action = 0;
+    for (int a = 1; a <= last; ++a) {
+      if (p(a) > p(action)) action = a;
+    }
+    return action;
+  }
+  T total = 0;
+  for (int a = 0; a <= last; ++a) total += p(a);
+  const T u = static_cast<T>(rng->unit()) * total;
+  T acc = 0;
+  for (int a = 0; a <= last; ++a) {
+    acc += p(a);
+    if (u < acc) return a;
+  }
+  return last;
+}
+
+template <typename T>
+DecisionStep<T>::DecisionStep(const PolicyConfig& config)
+    : use_hg_(config.use_hg), net_(config), node_features_(static_cast<std::size_t>(config.featureDim())) {}
+
+template <typename T>
+void DecisionStep<T>::feed(const PolicyParams<T>& params, const CoverageEnv& env, int robot, int node,
+                           const LstmState<T>& prev, SubareaStep<T>& step) {
+  const int f = env.featureDim();
+  node_features_.resize(static_cast<std::size_t>(f));
+  env.nodeFeatures(robot, node, node_features_);
+  if (step.fed.size() != f) step.fed.resize(f);
+  for (int k = 0; k < f; ++k) step.fed(k) = static_cast<T>(node_features_[static_cast<std::size_t>(k)]);
+  net_.subareaStep(params, step.fed, prev, step.state, step.cache, step.input);
+}
+
+template <typename T>
+void DecisionStep<T>::evaluate(const PolicyParams<T>& params, const CoverageEnv& env, int robot,
+                               RowVectorIn<T> query, Observation<T>& obs) {
+  observe(env, robot, use_hg_, obs);
+  net_.forward(params, obs, query);
+}
+
+template <typename T>
+int DecisionStep<T>::decide(const PolicyParams<T>& params, const CoverageEnv& env, int robot, RowVectorIn<T> query,
+                            const ForcedExpansion& rule, Decoding decoding, Rng* rng, Observation<T>& obs) {
+  evaluate(params, env, robot, query, obs);
+  const int lazy = obs.lazyAction();
+  return pickAction<T>(net_.probs(), lazy, rule.active(env.robots(), lazy), decoding, rng);
+}
+
+template <typename T>
+T DecisionStep<T>::logProbGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                                   int action, T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery) {
+  net_.forward(params, obs, query);
+  const auto p = net_.probs();
+  const Index actions = p.size();
+  if (dlogits_.size() < actions) dlogits_.resize(std::max<Index>(actions, 2 * dlogits_.size()));
+  auto dl = dlogits_.head(actions);
+  dl.setZero();
+  // d(-coef log p_a)/dlogits: the gradient of (-coef) log p_a.
+  logProbBackward<T>(p, net_.actionList(), action, -coef, dl);
+  net_.backward(params, obs, query, dl, grad, dquery);
+  return -coef * std::log(p(action));
+}
+
+template <typename T>
+T DecisionStep<T>::logProbLoss(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                               int action, T coef) {
+  net_.forward(params, obs, query);
+  return -coef * std::log(net_.probs()(action));
+}
+
+template int pickAction<float>(VectorIn<float>, int, bool, Decoding, Rng*);
+template int pickAction<double>(VectorIn<double>, int, bool, Decoding, Rng*);
+template class DecisionStep<float>;
+template class DecisionStep<double>;
+
+}  // namespace dodge::policy
