@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include "dodge/core/error.hpp"
+#include "dodge/core/hash.hpp"
+#include "dodge/map/terrain.hpp"
+#include "dodge/policy/episode.hpp"
 
 namespace dodge::policy {
 namespace {
@@ -95,6 +100,33 @@ TEST(PolicyFile, RefusesNonFiniteWeights) {
   TensorFile f = encodePolicy(smallConfig(), randomParams(smallConfig()));
   f.tensors[0].data[3] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(decodeError(f), "p.policy: tensor 'embed.w': value 3 is not finite");
+}
+
+// The committed policy still loads (its test vectors replay), with the values it was trained
+// to, and plays the episode it played when this test was written (recorded before the
+// parameters moved into one flat buffer).
+TEST(PolicyFile, TheCommittedPolicyLoadsAndDecidesAsRecorded) {
+  const auto path = std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy";
+  const LoadedPolicy p = loadPolicy(path);
+  EXPECT_EQ(p.params.valueCount(), 131840U);
+  Fnv1a values;
+  p.params.forEachTensor([&](const std::string& name, const float* data, std::size_t n, const std::vector<int>&) {
+    values.text(name);
+    for (std::size_t i = 0; i < n; ++i) values.u64(std::bit_cast<std::uint32_t>(data[i]));
+  });
+  EXPECT_EQ(values.value(), 0x93094B28E0564CDEULL);
+
+  const map::Terrain t = map::generateTerrain({12, 12, 4, 4});
+  CoverageEnv env(t.grid, t.starts, {0, 1, 2, 3}, p.config.envConfig(false));
+  EpisodeRunner<float> runner(p.config);
+  runner.play(p.params, env, Decoding::kGreedy, nullptr, false);
+  Fnv1a chosen;
+  for (int r = 0; r < 4; ++r) {
+    for (const int cell : env.chosen(r)) chosen.i64(cell);
+  }
+  EXPECT_TRUE(env.fullCoverage());
+  EXPECT_EQ(runner.decisions(), 135);
+  EXPECT_EQ(chosen.value(), 0x57C7AE0A295CC0C6ULL);
 }
 
 }  // namespace
