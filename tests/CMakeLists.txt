@@ -20,6 +20,7 @@ dodge_add_gtest(tensor_file_test SOURCES unit/policy/tensor_file_test.cpp LIBS d
 dodge_add_gtest(decision_step_test SOURCES unit/policy/decision_step_test.cpp LIBS dodge::common)
 dodge_add_gtest(episode_test SOURCES unit/policy/episode_test.cpp LIBS dodge::common)
 dodge_add_gtest(worker_pool_test SOURCES unit/policy/worker_pool_test.cpp LIBS dodge::common)
+dodge_add_gtest(policy_net_test SOURCES unit/policy/policy_net_test.cpp LIBS dodge::common)
 dodge_add_gtest(policy_file_test SOURCES unit/policy/policy_file_test.cpp LIBS dodge::common)
 dodge_add_gtest(dodge_planner_test SOURCES unit/plan/dodge_planner_test.cpp LIBS dodge::common)
 dodge_add_gtest(trainer_test SOURCES unit/train/trainer_test.cpp LIBS dodge::train)

@@ -76,6 +76,14 @@ struct Trainer::State {
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   std::filesystem::path checkpointPath() const { return options.out_dir / "checkpoint.bin"; }
+  // The parts of one update, in order (Trainer::step).
+  int drawTeamSize() const;
+  std::vector<EpisodeResult> rollout(int team_size, bool learn, double baseline);
+  void reduceGradients();
+  double gradientNorm() const;
+  void adamStep(float clip);
+  void updateBaseline(std::size_t team, bool learn, double mean_reward);
+  void advanceCurriculum(int team_size, bool learn, double coverable);
   double elapsed() const {
     return elapsed_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
@@ -122,7 +130,7 @@ void Trainer::State::loadCheckpoint() {
   for (const auto& [name, value] : must_match) {
     if (get(name) != value) {
       throw UsageError(source + ": field '" + name + "': expected " + std::to_string(value) + " (this run's options), found " +
-                       std::to_string(get(name)) + "\nhint: resume with the options the run started with, or use another --out");
+                       std::to_string(get(name)) + "\nhint: resume with the options the run started with, or train into another output folder");
     }
   }
   tensorsToParams(f, "p.", source, params);
@@ -149,12 +157,12 @@ Trainer::Trainer(TrainOptions options) : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.options = std::move(options);
   const TrainOptions& o = s.options;
-  if (o.batch < 1) throw UsageError("train: --batch: expected at least 1, found " + std::to_string(o.batch));
+  if (o.batch < 1) throw UsageError("train: batch (episodes per update): expected at least 1, found " + std::to_string(o.batch));
   if (o.min_robots < 1 || o.max_robots < o.min_robots || o.max_robots > o.policy.max_robots) {
     throw UsageError("train: robots: expected 1 <= min <= max <= C_l (" + std::to_string(o.policy.max_robots) + "), found " +
                      std::to_string(o.min_robots) + " to " + std::to_string(o.max_robots));
   }
-  if (o.map_sizes.empty()) throw UsageError("train: --map-sizes: expected at least one size");
+  if (o.map_sizes.empty()) throw UsageError("train: map sizes: expected at least one size");
   s.threads = o.threads > 0 ? o.threads : std::max(1U, std::thread::hardware_concurrency());
   s.threads = std::min(s.threads, o.batch);
   s.robots = o.curriculum ? o.min_robots : o.max_robots;
@@ -179,34 +187,29 @@ const TrainOptions& Trainer::options() const { return state_->options; }
 long long Trainer::episodes() const { return state_->episodes; }
 int Trainer::robots() const { return state_->robots; }
 
-BatchStats Trainer::step() {
-  State& s = *state_;
-  const TrainOptions& o = s.options;
-  const auto t0 = std::chrono::steady_clock::now();
-  const int batch = o.batch;
-  int robots = s.robots;
-  if (o.mix_sizes && s.robots > o.min_robots) {
-    // Drawn from the run seed and the update number: the same run on any thread count.
-    Rng pick(streamSeed(o.seed, static_cast<std::uint64_t>(s.update)));
-    robots = o.min_robots + static_cast<int>(pick.below(static_cast<std::uint64_t>(s.robots - o.min_robots + 1)));
-  }
-  const auto team = static_cast<std::size_t>(robots);
-  // A batch of a size without a baseline yet only measures it (eq. 13 needs b).
-  const bool learn = s.baseline_valid[team] != 0;
-  const double baseline = s.baselines[team];
-  std::vector<EpisodeResult> results(static_cast<std::size_t>(batch));
-  const long long first = s.episodes;
+int Trainer::State::drawTeamSize() const {
+  if (!options.mix_sizes || robots <= options.min_robots) return robots;
+  // Drawn from the run seed and the update number: the same run on any thread count.
+  Rng pick(streamSeed(options.seed, static_cast<std::uint64_t>(update)));
+  return options.min_robots + static_cast<int>(pick.below(static_cast<std::uint64_t>(robots - options.min_robots + 1)));
+}
 
+// Plays the batch, worker w taking episodes w, w + W, ...; with `learn`, each worker sums the
+// REINFORCE gradient of its episodes into its own worker_grads entry.
+std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, double baseline) {
+  const TrainOptions& o = options;
+  std::vector<EpisodeResult> results(static_cast<std::size_t>(o.batch));
+  const long long first = episodes;
   const auto work = [&](int w) {
-    auto& runner = s.runners[static_cast<std::size_t>(w)];
-    auto& grad = s.worker_grads[static_cast<std::size_t>(w)];
-    grad.setZero();
-    std::vector<float> coef(static_cast<std::size_t>(robots));
-    for (int e = w; e < batch; e += s.threads) {
+    auto& runner = runners[static_cast<std::size_t>(w)];
+    auto& worker_grad = worker_grads[static_cast<std::size_t>(w)];
+    worker_grad.setZero();
+    std::vector<float> coef(static_cast<std::size_t>(team_size));
+    for (int e = w; e < o.batch; e += threads) {
       Rng rng = episodeRng(o.seed, first + e);
-      Scenario sc = drawScenario(rng, o.map_sizes, robots, o.policy.max_robots);
+      Scenario sc = drawScenario(rng, o.map_sizes, team_size, o.policy.max_robots);
       policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, o.policy.envConfig(true));
-      runner.play(s.params, env, policy::Decoding::kSample, &rng, learn);
+      runner.play(params, env, policy::Decoding::kSample, &rng, learn);
       EpisodeResult& r = results[static_cast<std::size_t>(e)];
       r.reward = env.reward();
       r.uncovered = env.uncovered();
@@ -217,19 +220,90 @@ BatchStats Trainer::step() {
       if (!learn) continue;
       // More than five robots: a random half of them learn from this episode (section V-B).
       std::fill(coef.begin(), coef.end(), static_cast<float>(r.reward - baseline));
-      if (robots > 5) {
-        std::vector<int> order(static_cast<std::size_t>(robots));
-        for (int k = 0; k < robots; ++k) order[static_cast<std::size_t>(k)] = k;
+      if (team_size > 5) {
+        std::vector<int> order(static_cast<std::size_t>(team_size));
+        for (int k = 0; k < team_size; ++k) order[static_cast<std::size_t>(k)] = k;
         rng.shuffle(std::span<int>(order));
-        for (int k = robots / 2; k < robots; ++k) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 0.0F;
+        for (int k = team_size / 2; k < team_size; ++k) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 0.0F;
       }
-      runner.gradient(s.params, coef, grad);
+      runner.gradient(params, coef, worker_grad);
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 1; w < s.threads; ++w) pool.emplace_back(work, w);
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
   work(0);
   for (auto& t : pool) t.join();
+  return results;
+}
+
+// grad = the workers' gradients summed in worker order (deterministic), averaged over the batch.
+void Trainer::State::reduceGradients() {
+  grad.setZero();
+  const std::span<float> g = grad.values();
+  const auto batch = static_cast<float>(options.batch);
+  for (const auto& worker_grad : worker_grads) {
+    const std::span<const float> w = worker_grad.values();
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] += w[i] / batch;
+  }
+}
+
+double Trainer::State::gradientNorm() const {
+  double norm2 = 0;
+  for (const float v : grad.values()) norm2 += static_cast<double>(v) * v;
+  return std::sqrt(norm2);
+}
+
+// Adam (Kingma and Ba, 2015) with bias correction, on the gradient scaled by `clip`.
+void Trainer::State::adamStep(float clip) {
+  ++adam_step;
+  const double b1 = 0.9;
+  const double b2 = 0.999;
+  const double lr_t = options.learning_rate * std::sqrt(1 - std::pow(b2, static_cast<double>(adam_step))) /
+                      (1 - std::pow(b1, static_cast<double>(adam_step)));
+  const std::span<const float> g = grad.values();
+  const std::span<float> p = params.values();
+  const std::span<float> mm = adam_m.values();
+  const std::span<float> vv = adam_v.values();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const float gi = g[i] * clip;
+    mm[i] = static_cast<float>(b1 * mm[i] + (1 - b1) * gi);
+    vv[i] = static_cast<float>(b2 * vv[i] + (1 - b2) * gi * gi);
+    p[i] -= static_cast<float>(lr_t * mm[i] / (std::sqrt(static_cast<double>(vv[i])) + 1e-8));
+  }
+}
+
+// The EMA baseline of eq. (13); a batch of a size without one yet sets it.
+void Trainer::State::updateBaseline(std::size_t team, bool learn, double mean_reward) {
+  if (learn) {
+    baselines[team] = options.beta * baselines[team] + (1 - options.beta) * mean_reward;
+  } else {
+    baselines[team] = mean_reward;
+    baseline_valid[team] = 1;
+  }
+}
+
+// Adds a robot when the stage's own team size has passed the threshold or the stage is over.
+void Trainer::State::advanceCurriculum(int team_size, bool learn, double coverable) {
+  const TrainOptions& o = options;
+  const bool passed = learn && team_size == robots &&
+                      baselines[static_cast<std::size_t>(team_size)] >= -o.advance_threshold * coverable;
+  const bool stage_over = o.stage_episodes > 0 && episodes - stage_start >= o.stage_episodes;
+  if (o.curriculum && robots < o.max_robots && (passed || stage_over)) {
+    ++robots;
+    stage_start = episodes;
+    baseline_valid[static_cast<std::size_t>(robots)] = 0;
+  }
+}
+
+BatchStats Trainer::step() {
+  State& s = *state_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int batch = s.options.batch;
+  const int robots = s.drawTeamSize();
+  const auto team = static_cast<std::size_t>(robots);
+  // A batch of a size without a baseline yet only measures it (eq. 13 needs b).
+  const bool learn = s.baseline_valid[team] != 0;
+  const std::vector<EpisodeResult> results = s.rollout(robots, learn, s.baselines[team]);
 
   BatchStats st;
   double coverable = 0;
@@ -246,66 +320,19 @@ BatchStats Trainer::step() {
   st.lazy_share = decisions > 0 ? static_cast<double>(lazy) / static_cast<double>(decisions) : 0.0;
 
   if (learn) {
-    // Sum the workers' gradients in worker order (deterministic), average over the batch.
-    s.grad.setZero();
-    std::vector<float*> g;
-    std::vector<std::size_t> n;
-    s.grad.forEachTensor([&](const std::string&, float* data, std::size_t size, const std::vector<int>&) {
-      g.push_back(data);
-      n.push_back(size);
-    });
-    for (auto& wg : s.worker_grads) {
-      std::size_t t = 0;
-      wg.forEachTensor([&](const std::string&, const float* data, std::size_t size, const std::vector<int>&) {
-        for (std::size_t i = 0; i < size; ++i) g[t][i] += data[i] / static_cast<float>(batch);
-        ++t;
-      });
-    }
-    double norm2 = 0;
-    for (std::size_t t = 0; t < g.size(); ++t) {
-      for (std::size_t i = 0; i < n[t]; ++i) norm2 += static_cast<double>(g[t][i]) * g[t][i];
-    }
-    st.grad_norm = std::sqrt(norm2);
-    const float clip = (o.clip_norm > 0 && st.grad_norm > o.clip_norm) ? static_cast<float>(o.clip_norm / st.grad_norm) : 1.0F;
-    // Adam (Kingma and Ba, 2015) with bias correction.
-    ++s.adam_step;
-    const double b1 = 0.9;
-    const double b2 = 0.999;
-    const double lr_t = o.learning_rate * std::sqrt(1 - std::pow(b2, static_cast<double>(s.adam_step))) /
-                        (1 - std::pow(b1, static_cast<double>(s.adam_step)));
-    std::vector<float*> p;
-    std::vector<float*> mm;
-    std::vector<float*> vv;
-    s.params.forEachTensor([&](const std::string&, float* data, std::size_t, const std::vector<int>&) { p.push_back(data); });
-    s.adam_m.forEachTensor([&](const std::string&, float* data, std::size_t, const std::vector<int>&) { mm.push_back(data); });
-    s.adam_v.forEachTensor([&](const std::string&, float* data, std::size_t, const std::vector<int>&) { vv.push_back(data); });
-    for (std::size_t t = 0; t < g.size(); ++t) {
-      for (std::size_t i = 0; i < n[t]; ++i) {
-        const float gi = g[t][i] * clip;
-        mm[t][i] = static_cast<float>(b1 * mm[t][i] + (1 - b1) * gi);
-        vv[t][i] = static_cast<float>(b2 * vv[t][i] + (1 - b2) * gi * gi);
-        p[t][i] -= static_cast<float>(lr_t * mm[t][i] / (std::sqrt(static_cast<double>(vv[t][i])) + 1e-8));
-      }
-    }
-    s.baselines[team] = o.beta * s.baselines[team] + (1 - o.beta) * st.mean_reward;
-  } else {
-    s.baselines[team] = st.mean_reward;
-    s.baseline_valid[team] = 1;
+    s.reduceGradients();
+    st.grad_norm = s.gradientNorm();
+    const double clip_norm = s.options.clip_norm;
+    s.adamStep(clip_norm > 0 && st.grad_norm > clip_norm ? static_cast<float>(clip_norm / st.grad_norm) : 1.0F);
   }
+  s.updateBaseline(team, learn, st.mean_reward);
   s.episodes += batch;
   ++s.update;
   st.update = s.update;
   st.episodes = s.episodes;
   st.robots = robots;
   st.baseline = s.baselines[team];
-  // Only the stage's own size judges whether the team has passed the stage.
-  const bool passed = learn && robots == s.robots && s.baselines[team] >= -o.advance_threshold * coverable;
-  const bool stage_over = o.stage_episodes > 0 && s.episodes - s.stage_start >= o.stage_episodes;
-  if (o.curriculum && s.robots < o.max_robots && (passed || stage_over)) {
-    ++s.robots;
-    s.stage_start = s.episodes;
-    s.baseline_valid[static_cast<std::size_t>(s.robots)] = 0;
-  }
+  s.advanceCurriculum(robots, learn, coverable);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.episodes_per_second = dt > 0 ? batch / dt : 0.0;
   st.elapsed_seconds = s.elapsed();
@@ -359,23 +386,40 @@ void Trainer::run(const std::atomic<bool>& stop, const std::function<void(const 
   plotCurve(csv, o.out_dir / "curve.svg");
 }
 
-void plotCurve(const std::filesystem::path& csv, const std::filesystem::path& svg) {
+namespace {
+
+// The columns of curve.csv that the plot shows.
+struct Curve {
+  std::vector<double> x, reward, base;
+  std::vector<int> robots;
+};
+
+Curve readCurve(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);  // header
-  std::vector<double> x, reward, base;
-  std::vector<int> robots;
+  Curve c;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::string cell;
     std::vector<double> v;
     while (std::getline(ss, cell, ',')) v.push_back(std::atof(cell.c_str()));
     if (v.size() < 5) continue;
-    x.push_back(v[1]);
-    robots.push_back(static_cast<int>(v[2]));
-    reward.push_back(v[3]);
-    base.push_back(v[4]);
+    c.x.push_back(v[1]);
+    c.robots.push_back(static_cast<int>(v[2]));
+    c.reward.push_back(v[3]);
+    c.base.push_back(v[4]);
   }
+  return c;
+}
+
+}  // namespace
+
+void plotCurve(const std::filesystem::path& csv, const std::filesystem::path& svg) {
+  const Curve curve = readCurve(csv);
+  const std::vector<double>& x = curve.x;
+  const std::vector<double>& reward = curve.reward;
+  const std::vector<int>& robots = curve.robots;
   const double w = 800, h = 400, left = 60, right = 20, top = 30, bottom = 40;
   double xmax = 1, ymin = 0;
   for (double v : x) xmax = std::max(xmax, v);
@@ -407,7 +451,7 @@ void plotCurve(const std::filesystem::path& csv, const std::filesystem::path& sv
     out << "\"/>\n";
   };
   poly(reward, "#aaa", 0.8);
-  poly(base, "#1f77b4", 1.8);
+  poly(curve.base, "#1f77b4", 1.8);
   for (std::size_t i = 1; i < robots.size(); ++i) {
     if (robots[i] != robots[i - 1]) {
       out << "<line x1=\"" << px(x[i]) << "\" x2=\"" << px(x[i]) << "\" y1=\"" << top << "\" y2=\"" << h - bottom

@@ -18,26 +18,65 @@ EnvConfig PolicyConfig::envConfig(bool training_horizon) const {
 }
 
 template <typename T>
-void PolicyParams<T>::resize(const PolicyConfig& config) {
-  const Index f = config.featureDim();
-  const Index d = config.d;
-  embed_w.setZero(f, d);
-  embed_b.setZero(d);
-  blocks.resize(static_cast<std::size_t>(config.blocks));
-  for (auto& b : blocks) b.resize(d, config.d_ff);
-  sub_w.setZero(f, d);
-  sub_b.setZero(d);
-  lstm_wx.setZero(d, 4 * d);
-  lstm_wh.setZero(d, 4 * d);
-  lstm_b.setZero(4 * d);
-  dec_wr.setZero(d, d);
-  dec_wq.setZero(d, d);
-  dec_v.setZero(d);
+PolicyParams<T>::PolicyParams(const PolicyParams& other)
+    : blocks(other.blocks.size()), features_(other.features_), d_(other.d_), d_ff_(other.d_ff_), buffer_(other.buffer_) {
+  place();
 }
 
 template <typename T>
-void PolicyParams<T>::setZero() {
-  forEachTensor([](const std::string&, T* data, std::size_t n, const std::vector<int>&) { std::fill(data, data + n, T(0)); });
+PolicyParams<T>::PolicyParams(PolicyParams&& other) noexcept
+    : blocks(other.blocks.size()),
+      features_(other.features_),
+      d_(other.d_),
+      d_ff_(other.d_ff_),
+      buffer_(std::move(other.buffer_)) {
+  place();
+  other.clear();
+}
+
+template <typename T>
+PolicyParams<T>& PolicyParams<T>::operator=(const PolicyParams& other) {
+  if (this != &other) *this = PolicyParams(other);
+  return *this;
+}
+
+template <typename T>
+PolicyParams<T>& PolicyParams<T>::operator=(PolicyParams&& other) noexcept {
+  if (this == &other) return *this;
+  blocks.resize(other.blocks.size());
+  features_ = other.features_;
+  d_ = other.d_;
+  d_ff_ = other.d_ff_;
+  buffer_ = std::move(other.buffer_);
+  place();
+  other.clear();
+  return *this;
+}
+
+template <typename T>
+void PolicyParams<T>::clear() {
+  blocks.clear();
+  features_ = d_ = d_ff_ = 0;
+  buffer_.resize(0);
+  place();
+}
+
+template <typename T>
+void PolicyParams<T>::place() {
+  ParamLayout<T> layout(buffer_.size() > 0 ? buffer_.data() : nullptr);
+  eachView([&](const std::string&, auto& view, Index rows, Index cols) { layout.place(view, rows, cols); });
+}
+
+template <typename T>
+void PolicyParams<T>::resize(const PolicyConfig& config) {
+  features_ = config.featureDim();
+  d_ = config.d;
+  d_ff_ = config.d_ff;
+  blocks.resize(static_cast<std::size_t>(config.blocks));
+  ParamLayout<T> count(nullptr);
+  eachView([&](const std::string&, auto& view, Index rows, Index cols) { count.place(view, rows, cols); });
+  buffer_.setZero(count.size());
+  place();
 }
 
 template <typename T>

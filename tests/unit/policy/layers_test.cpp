@@ -125,18 +125,31 @@ double maxAbsDiff(const auto& a, const auto& b) { return (a - b).cwiseAbs().maxC
 
 // ---- Encoder-block helpers ----------------------------------------------------------------------
 
+// An encoder block with a buffer of its own, laid out as PolicyParams lays out its blocks.
 template <typename T>
-EncoderBlockParams<T> zeroParams(Index d, Index d_ff) {
-  EncoderBlockParams<T> p;
-  p.resize(d, d_ff);
-  return p;
+struct OwnedBlock : EncoderBlockParams<T> {
+  Vector<T> values;
+  OwnedBlock(Index d, Index d_ff) {
+    ParamLayout<T> count(nullptr);
+    this->eachView(d, d_ff, [&](const char*, auto& view, Index rows, Index cols) { count.place(view, rows, cols); });
+    values.setZero(count.size());
+    ParamLayout<T> layout(values.data());
+    this->eachView(d, d_ff, [&](const char*, auto& view, Index rows, Index cols) { layout.place(view, rows, cols); });
+  }
+  OwnedBlock(const OwnedBlock&) = delete;
+  OwnedBlock(OwnedBlock&&) noexcept = default;  // the buffer moves, the views stay on it
+};
+
+template <typename T>
+OwnedBlock<T> zeroParams(Index d, Index d_ff) {
+  return OwnedBlock<T>(d, d_ff);
 }
 
-EncoderBlockParams<double> randomParams(Index d, Index d_ff, Rng& rng) {
+OwnedBlock<double> randomParams(Index d, Index d_ff, Rng& rng) {
   auto p = zeroParams<double>(d, d_ff);
-  for (Md* m : {&p.wq, &p.wk, &p.wv, &p.w1, &p.w2}) fillUniform(*m, rng, 0.6);
-  for (Rd* r : {&p.b1, &p.b2, &p.ln1_bias, &p.ln2_bias}) fillUniform(*r, rng, 0.3);
-  for (Rd* r : {&p.ln1_gain, &p.ln2_gain}) {
+  for (MatrixMap<double>* m : {&p.wq, &p.wk, &p.wv, &p.w1, &p.w2}) fillUniform(*m, rng, 0.6);
+  for (RowVectorMap<double>* r : {&p.b1, &p.b2, &p.ln1_bias, &p.ln2_bias}) fillUniform(*r, rng, 0.3);
+  for (RowVectorMap<double>* r : {&p.ln1_gain, &p.ln2_gain}) {
     fillUniform(*r, rng, 0.3);
     r->array() += 1.0;
   }
@@ -144,8 +157,8 @@ EncoderBlockParams<double> randomParams(Index d, Index d_ff, Rng& rng) {
 }
 
 template <typename T>
-EncoderBlockParams<T> castParams(const EncoderBlockParams<double>& p) {
-  EncoderBlockParams<T> q;
+OwnedBlock<T> castParams(const OwnedBlock<double>& p) {
+  OwnedBlock<T> q(p.wq.rows(), p.w1.cols());
   q.wq = p.wq.cast<T>();
   q.wk = p.wk.cast<T>();
   q.wv = p.wv.cast<T>();

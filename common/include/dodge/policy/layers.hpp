@@ -35,6 +35,7 @@
 #endif
 
 #include <initializer_list>
+#include <new>
 #include <span>
 #include <type_traits>
 
@@ -65,6 +66,43 @@ using VectorIn = Eigen::Ref<const Vector<std::type_identity_t<T>>>;
 template <typename T>
 using VectorOut = Eigen::Ref<Vector<std::type_identity_t<T>>>;
 using RowList = std::span<const int>;
+
+// A parameter tensor: a view into one flat buffer that holds every parameter (llm.c's layout),
+// so that gradient sums, clipping and the optimizer are one loop over that buffer. Each view
+// starts on Eigen's alignment, as a tensor allocated on its own does, so Eigen computes with it
+// exactly as with a Matrix.
+template <typename T>
+using MatrixMap = Eigen::Map<Matrix<T>, Eigen::AlignedMax>;
+template <typename T>
+using RowVectorMap = Eigen::Map<RowVector<T>, Eigen::AlignedMax>;
+template <typename T>
+using VectorMap = Eigen::Map<Vector<T>, Eigen::AlignedMax>;
+
+// Places parameter views one after another in a flat buffer, each on Eigen's alignment (the
+// values between two views are padding, kept at zero). On no buffer (nullptr) it only counts.
+template <typename T>
+class ParamLayout {
+ public:
+  explicit ParamLayout(T* base) : base_(base) {}
+  // Views rows x cols values (a vector view takes rows * cols).
+  template <typename View>
+  void place(View& view, Index rows, Index cols) {
+    T* at = base_ == nullptr ? nullptr : base_ + used_;
+    if constexpr (View::IsVectorAtCompileTime) {
+      new (&view) View(at, rows * cols);  // Eigen's way to re-point a Map
+    } else {
+      new (&view) View(at, rows, cols);
+    }
+    used_ += (rows * cols + kAlign - 1) / kAlign * kAlign;
+  }
+  // Values placed so far, padding included.
+  Index size() const { return used_; }
+
+ private:
+  static constexpr Index kAlign = EIGEN_MAX_ALIGN_BYTES > 0 ? EIGEN_MAX_ALIGN_BYTES / static_cast<Index>(sizeof(T)) : 1;
+  T* base_;
+  Index used_ = 0;
+};
 
 inline constexpr double kLayerNormEps = 1e-5;
 
@@ -166,25 +204,31 @@ void feedForwardBackward(MatrixIn<T> dy, MatrixIn<T> x, MatrixIn<T> w1, MatrixIn
 
 // ---- Area-encoder block (section IV-A) ----------------------------------------------------------
 // H1 = layerNorm1(H + selfAttention(H)); H2 = layerNorm2(H1 + feedForward(H1)).
-// The same struct holds the parameters and their gradients.
+// The same struct holds the parameters and their gradients: views into a flat buffer that its
+// owner lays out with eachView.
 template <typename T>
 struct EncoderBlockParams {
-  Matrix<T> wq, wk, wv;  // [d×d] W^Q, W^K, W^V, eq. (5)
-  Matrix<T> w1;          // [d×d_ff]
-  Matrix<T> w2;          // [d_ff×d]
-  RowVector<T> b1;       // [1×d_ff]
-  RowVector<T> b2, ln1_gain, ln1_bias, ln2_gain, ln2_bias;  // [1×d]
-  // Sizes every tensor and fills it with zeros (a gradient ready to accumulate into).
-  void resize(Index d, Index d_ff) {
-    for (Matrix<T>* m : {&wq, &wk, &wv}) m->setZero(d, d);
-    w1.setZero(d, d_ff);
-    w2.setZero(d_ff, d);
-    b1.setZero(d_ff);
-    for (RowVector<T>* r : {&b2, &ln1_gain, &ln1_bias, &ln2_gain, &ln2_bias}) r->setZero(d);
-  }
-  void setZero() {
-    for (Matrix<T>* m : {&wq, &wk, &wv, &w1, &w2}) m->setZero();
-    for (RowVector<T>* r : {&b1, &b2, &ln1_gain, &ln1_bias, &ln2_gain, &ln2_bias}) r->setZero();
+  MatrixMap<T> wq{nullptr, 0, 0}, wk{nullptr, 0, 0}, wv{nullptr, 0, 0};  // [d×d] W^Q, W^K, W^V, eq. (5)
+  MatrixMap<T> w1{nullptr, 0, 0};  // [d×d_ff]
+  MatrixMap<T> w2{nullptr, 0, 0};  // [d_ff×d]
+  RowVectorMap<T> b1{nullptr, 0};  // [1×d_ff]
+  RowVectorMap<T> b2{nullptr, 0}, ln1_gain{nullptr, 0}, ln1_bias{nullptr, 0}, ln2_gain{nullptr, 0},
+      ln2_bias{nullptr, 0};  // [1×d]
+  // Visits every tensor in a fixed order (the policy file's): fn(name, view, rows, cols) with
+  // the shape the view is to have.
+  template <typename Fn>
+  void eachView(Index d, Index d_ff, Fn&& fn) {
+    fn("wq", wq, d, d);
+    fn("wk", wk, d, d);
+    fn("wv", wv, d, d);
+    fn("ln1.gain", ln1_gain, 1, d);
+    fn("ln1.bias", ln1_bias, 1, d);
+    fn("ff.w1", w1, d, d_ff);
+    fn("ff.b1", b1, 1, d_ff);
+    fn("ff.w2", w2, d_ff, d);
+    fn("ff.b2", b2, 1, d);
+    fn("ln2.gain", ln2_gain, 1, d);
+    fn("ln2.bias", ln2_bias, 1, d);
   }
 };
 template <typename T>

@@ -14,7 +14,9 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "dodge/core/rng.hpp"
@@ -40,30 +42,56 @@ struct PolicyConfig {
   EnvConfig envConfig(bool training_horizon) const;
 };
 
-// All learnable tensors. The same struct holds gradients and Adam moments.
+// All learnable tensors, views into one flat buffer in forEachTensor's order (llm.c's layout).
+// The same struct holds gradients and Adam moments. Copies copy the buffer and view their own.
 template <typename T>
 struct PolicyParams {
-  Matrix<T> embed_w;  // [F×d] area embedding
-  RowVector<T> embed_b;
+  MatrixMap<T> embed_w{nullptr, 0, 0};  // [F×d] area embedding
+  RowVectorMap<T> embed_b{nullptr, 0};
   std::vector<EncoderBlockParams<T>> blocks;
-  Matrix<T> sub_w;    // [F×d] subarea embedding (the LSTM's input)
-  RowVector<T> sub_b;
-  Matrix<T> lstm_wx, lstm_wh;  // [d×4d]
-  RowVector<T> lstm_b;         // [1×4d]
-  Matrix<T> dec_wr, dec_wq;    // [d×d] W_r, W_q of eq. (9)
-  Vector<T> dec_v;             // [d] v of eq. (9)
+  MatrixMap<T> sub_w{nullptr, 0, 0};  // [F×d] subarea embedding (the LSTM's input)
+  RowVectorMap<T> sub_b{nullptr, 0};
+  MatrixMap<T> lstm_wx{nullptr, 0, 0}, lstm_wh{nullptr, 0, 0};  // [d×4d]
+  RowVectorMap<T> lstm_b{nullptr, 0};                          // [1×4d]
+  MatrixMap<T> dec_wr{nullptr, 0, 0}, dec_wq{nullptr, 0, 0};    // [d×d] W_r, W_q of eq. (9)
+  VectorMap<T> dec_v{nullptr, 0};                               // [d] v of eq. (9)
+
+  PolicyParams() = default;
+  PolicyParams(const PolicyParams& other);
+  PolicyParams(PolicyParams&& other) noexcept;
+  PolicyParams& operator=(const PolicyParams& other);
+  PolicyParams& operator=(PolicyParams&& other) noexcept;
+  ~PolicyParams() = default;
 
   // Sizes every tensor for `config`, all zeros.
   void resize(const PolicyConfig& config);
-  void setZero();
+  void setZero() { buffer_.setZero(); }
   // Xavier-uniform weights, zero biases, layer-norm gains 1, LSTM forget-gate bias 1.
   void initialize(const PolicyConfig& config, Rng& rng);
+  // Every value of every tensor, in forEachTensor's order, with zeros between tensors where
+  // alignment pads them: the one array that gradient sums, clipping and the optimizer walk.
+  std::span<T> values() { return {buffer_.data(), static_cast<std::size_t>(buffer_.size())}; }
+  std::span<const T> values() const { return {buffer_.data(), static_cast<std::size_t>(buffer_.size())}; }
   // Visits every tensor in a fixed order: fn(name, data pointer, value count, shape).
   template <typename Fn>
   void forEachTensor(Fn&& fn);
   template <typename Fn>
   void forEachTensor(Fn&& fn) const;
+  // Values of the tensors, padding excluded.
   std::size_t valueCount() const;
+
+ private:
+  // Visits every view in forEachTensor's order: fn(name, view, rows, cols), the shape from the
+  // sizes below.
+  template <typename Fn>
+  void eachView(Fn&& fn);
+  // Points every view into buffer_ (null views when it is empty).
+  void place();
+  // Back to no tensors (what a move leaves behind).
+  void clear();
+
+  Index features_ = 0, d_ = 0, d_ff_ = 0;
+  Vector<T> buffer_;  // Eigen-aligned, like a Matrix's own storage
 };
 
 // What one decision reads, built from the environment; buffers are reused between decisions.
@@ -169,37 +197,35 @@ class PolicyNet {
 
 template <typename T>
 template <typename Fn>
-void PolicyParams<T>::forEachTensor(Fn&& fn) {
-  const auto visit = [&](const std::string& name, auto& m, std::vector<int> shape) {
-    fn(name, m.data(), static_cast<std::size_t>(m.size()), shape);
-  };
-  const auto mat = [](const auto& m) { return std::vector<int>{static_cast<int>(m.rows()), static_cast<int>(m.cols())}; };
-  const auto vec = [](const auto& m) { return std::vector<int>{static_cast<int>(m.size())}; };
-  visit("embed.w", embed_w, mat(embed_w));
-  visit("embed.b", embed_b, vec(embed_b));
+void PolicyParams<T>::eachView(Fn&& fn) {
+  const Index f = features_;
+  const Index d = d_;
+  fn("embed.w", embed_w, f, d);
+  fn("embed.b", embed_b, 1, d);
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    auto& k = blocks[b];
     const std::string pre = "block" + std::to_string(b) + ".";
-    visit(pre + "wq", k.wq, mat(k.wq));
-    visit(pre + "wk", k.wk, mat(k.wk));
-    visit(pre + "wv", k.wv, mat(k.wv));
-    visit(pre + "ln1.gain", k.ln1_gain, vec(k.ln1_gain));
-    visit(pre + "ln1.bias", k.ln1_bias, vec(k.ln1_bias));
-    visit(pre + "ff.w1", k.w1, mat(k.w1));
-    visit(pre + "ff.b1", k.b1, vec(k.b1));
-    visit(pre + "ff.w2", k.w2, mat(k.w2));
-    visit(pre + "ff.b2", k.b2, vec(k.b2));
-    visit(pre + "ln2.gain", k.ln2_gain, vec(k.ln2_gain));
-    visit(pre + "ln2.bias", k.ln2_bias, vec(k.ln2_bias));
+    blocks[b].eachView(d, d_ff_, [&](const char* name, auto& view, Index rows, Index cols) { fn(pre + name, view, rows, cols); });
   }
-  visit("sub.w", sub_w, mat(sub_w));
-  visit("sub.b", sub_b, vec(sub_b));
-  visit("lstm.wx", lstm_wx, mat(lstm_wx));
-  visit("lstm.wh", lstm_wh, mat(lstm_wh));
-  visit("lstm.b", lstm_b, vec(lstm_b));
-  visit("dec.wr", dec_wr, mat(dec_wr));
-  visit("dec.wq", dec_wq, mat(dec_wq));
-  visit("dec.v", dec_v, vec(dec_v));
+  fn("sub.w", sub_w, f, d);
+  fn("sub.b", sub_b, 1, d);
+  fn("lstm.wx", lstm_wx, d, 4 * d);
+  fn("lstm.wh", lstm_wh, d, 4 * d);
+  fn("lstm.b", lstm_b, 1, 4 * d);
+  fn("dec.wr", dec_wr, d, d);
+  fn("dec.wq", dec_wq, d, d);
+  fn("dec.v", dec_v, d, 1);
+}
+
+template <typename T>
+template <typename Fn>
+void PolicyParams<T>::forEachTensor(Fn&& fn) {
+  eachView([&](const std::string& name, auto& view, Index rows, Index cols) {
+    using View = std::remove_reference_t<decltype(view)>;
+    const std::vector<int> shape = View::IsVectorAtCompileTime
+                                       ? std::vector<int>{static_cast<int>(rows * cols)}
+                                       : std::vector<int>{static_cast<int>(rows), static_cast<int>(cols)};
+    fn(name, view.data(), static_cast<std::size_t>(view.size()), shape);
+  });
 }
 
 template <typename T>
