@@ -50,7 +50,7 @@ dodge_add_library(NAME plan
 
 # The learned policy: environment, layers, network, policy file, episodes, the DODGE planner.
 dodge_add_library(NAME policy
-  SOURCES policy/src/environment.cpp policy/src/episode.cpp policy/src/layers.cpp policy/src/worker_pool.cpp
+  SOURCES policy/src/decision_step.cpp policy/src/environment.cpp policy/src/episode.cpp policy/src/layers.cpp policy/src/worker_pool.cpp
           policy/src/policy_file.cpp policy/src/policy_net.cpp policy/src/tensor_file.cpp
           policy/src/dodge_planner.cpp
   PUBLIC dodge::plan Eigen3::Eigen Threads::Threads)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -17,26 +18,65 @@ EnvConfig PolicyConfig::envConfig(bool training_horizon) const {
 }
 
 template <typename T>
-void PolicyParams<T>::resize(const PolicyConfig& config) {
-  const Index f = config.featureDim();
-  const Index d = config.d;
-  embed_w.setZero(f, d);
-  embed_b.setZero(d);
-  blocks.resize(static_cast<std::size_t>(config.blocks));
-  for (auto& b : blocks) b.resize(d, config.d_ff);
-  sub_w.setZero(f, d);
-  sub_b.setZero(d);
-  lstm_wx.setZero(d, 4 * d);
-  lstm_wh.setZero(d, 4 * d);
-  lstm_b.setZero(4 * d);
-  dec_wr.setZero(d, d);
-  dec_wq.setZero(d, d);
-  dec_v.setZero(d);
+PolicyParams<T>::PolicyParams(const PolicyParams& other)
+    : blocks(other.blocks.size()), features_(other.features_), d_(other.d_), d_ff_(other.d_ff_), buffer_(other.buffer_) {
+  place();
 }
 
 template <typename T>
-void PolicyParams<T>::setZero() {
-  forEachTensor([](const std::string&, T* data, std::size_t n, const std::vector<int>&) { std::fill(data, data + n, T(0)); });
+PolicyParams<T>::PolicyParams(PolicyParams&& other) noexcept
+    : blocks(other.blocks.size()),
+      features_(other.features_),
+      d_(other.d_),
+      d_ff_(other.d_ff_),
+      buffer_(std::move(other.buffer_)) {
+  place();
+  other.clear();
+}
+
+template <typename T>
+PolicyParams<T>& PolicyParams<T>::operator=(const PolicyParams& other) {
+  if (this != &other) *this = PolicyParams(other);
+  return *this;
+}
+
+template <typename T>
+PolicyParams<T>& PolicyParams<T>::operator=(PolicyParams&& other) noexcept {
+  if (this == &other) return *this;
+  blocks.resize(other.blocks.size());
+  features_ = other.features_;
+  d_ = other.d_;
+  d_ff_ = other.d_ff_;
+  buffer_ = std::move(other.buffer_);
+  place();
+  other.clear();
+  return *this;
+}
+
+template <typename T>
+void PolicyParams<T>::clear() {
+  blocks.clear();
+  features_ = d_ = d_ff_ = 0;
+  buffer_.resize(0);
+  place();
+}
+
+template <typename T>
+void PolicyParams<T>::place() {
+  ParamLayout<T> layout(buffer_.size() > 0 ? buffer_.data() : nullptr);
+  eachView([&](const std::string&, auto& view, Index rows, Index cols) { layout.place(view, rows, cols); });
+}
+
+template <typename T>
+void PolicyParams<T>::resize(const PolicyConfig& config) {
+  features_ = config.featureDim();
+  d_ = config.d;
+  d_ff_ = config.d_ff;
+  blocks.resize(static_cast<std::size_t>(config.blocks));
+  ParamLayout<T> count(nullptr);
+  eachView([&](const std::string&, auto& view, Index rows, Index cols) { count.place(view, rows, cols); });
+  buffer_.setZero(count.size());
+  place();
 }
 
 template <typename T>
@@ -143,6 +183,8 @@ void PolicyNet<T>::sizeFor(Index nodes, Index rows) {
     }
     logits_.resize(nodes + 1);
     probs_.resize(nodes + 1);
+    all_actions_.resize(static_cast<std::size_t>(nodes) + 1);
+    std::iota(all_actions_.begin(), all_actions_.end(), 0);
     by_bucket_.clear();
     nodes_ = nodes;
   }
@@ -193,13 +235,7 @@ void PolicyNet<T>::forward(const PolicyParams<T>& p, const Observation<T>& obs, 
     logits_(k) = gamma * own + (T(1) - gamma) * sum / static_cast<T>(b1 - b0);
   }
   logits_(k_count) = rows_->scores(obs.lazy_row);  // no guidance on the lazy node
-  const T top = logits_.head(actions_).maxCoeff();
-  T total = 0;
-  for (Index k = 0; k < actions_; ++k) {
-    probs_(k) = std::exp(logits_(k) - top);
-    total += probs_(k);
-  }
-  probs_.head(actions_) /= total;
+  maskedSoftmaxForward<T>(logits_.head(actions_), actionList(), probs_.head(actions_));  // eq. (11)
 }
 
 template <typename T>
