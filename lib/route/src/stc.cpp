@@ -66,15 +66,14 @@ struct LocalSubarea {
   int size() const { return static_cast<int>(cells.size()); }
 };
 
-// Checks every rule of the header and builds the local view. `who` prefixes messages.
-LocalSubarea loadSubarea(const map::CellGrid& grid, std::span<const map::CellId> subarea, map::CellId start,
-                         const std::string& who) {
+// Marks each cell's position in `subarea` in s.local_of, checking that it is on the grid, free
+// and listed once, and that `start` is one of them.
+void markCells(const map::CellGrid& grid, std::span<const map::CellId> subarea, map::CellId start, const std::string& who,
+               LocalSubarea& s) {
   if (subarea.empty()) throw std::invalid_argument(who + ": subarea is empty: expected at least one cell");
   const auto gridText = [&] {
     return std::to_string(grid.rows()) + " x " + std::to_string(grid.cols()) + " = " + std::to_string(grid.size());
   };
-
-  LocalSubarea s;
   s.local_of.assign(at(grid.size()), kNone);
   for (std::size_t e = 0; e < subarea.size(); ++e) {
     const map::CellId id = subarea[e];
@@ -97,7 +96,26 @@ LocalSubarea loadSubarea(const map::CellGrid& grid, std::span<const map::CellId>
   if (s.local_of[at(start)] == kNone) {
     throw std::invalid_argument(who + ": start: cell " + cellText(grid, start) + " is not in the subarea");
   }
+}
 
+// Fails unless the subarea is one 4-connected component (map::CellGraph::components), naming
+// the first cell, in row-major order, that the start cannot reach.
+void requireConnected(const map::CellGrid& grid, const LocalSubarea& s, map::CellId start, const std::string& who) {
+  std::vector<std::uint8_t> allowed(at(grid.size()), 0);
+  for (const map::CellId c : s.cells) allowed[at(c)] = 1;
+  std::vector<int> label;
+  const int components = map::CellGraph(grid).components(allowed, label);
+  if (components == 1) return;
+  const auto unreached = std::find_if(s.cells.begin(), s.cells.end(), [&](map::CellId c) { return label[at(c)] != label[at(start)]; });
+  throw std::invalid_argument(who + ": subarea is not 4-connected (" + std::to_string(components) + " components): cell " +
+                              cellText(grid, *unreached) + " cannot be reached from start cell " + cellText(grid, start));
+}
+
+// Checks every rule of the header and builds the local view. `who` prefixes messages.
+LocalSubarea loadSubarea(const map::CellGrid& grid, std::span<const map::CellId> subarea, map::CellId start,
+                         const std::string& who) {
+  LocalSubarea s;
+  markCells(grid, subarea, start, who, s);
   // Local ids in row-major order make the route independent of the caller's order.
   s.cells.assign(subarea.begin(), subarea.end());
   std::sort(s.cells.begin(), s.cells.end());
@@ -115,39 +133,7 @@ LocalSubarea loadSubarea(const map::CellGrid& grid, std::span<const map::CellId>
       s.neighbours[at(i)][at(d)] = grid.inside(n) ? s.local_of[at(grid.id(n))] : kNone;
     }
   }
-
-  // Connectivity: flood from the start, then count the other components for the message.
-  std::vector<int> component(at(k), kNone);
-  std::vector<int> stack;
-  stack.reserve(at(k));
-  int components = 0;
-  const auto flood = [&](int seed) {
-    component[at(seed)] = components;
-    stack.push_back(seed);
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      for (int v : s.neighbours[at(u)]) {
-        if (v != kNone && component[at(v)] == kNone) {
-          component[at(v)] = components;
-          stack.push_back(v);
-        }
-      }
-    }
-    ++components;
-  };
-  flood(s.start);
-  int first_unreached = kNone;
-  for (int i = 0; i < k; ++i) {
-    if (component[at(i)] != kNone) continue;
-    if (first_unreached == kNone) first_unreached = i;
-    flood(i);
-  }
-  if (first_unreached != kNone) {
-    throw std::invalid_argument(who + ": subarea is not 4-connected (" + std::to_string(components) +
-                                " components): cell " + cellText(grid, s.cells[at(first_unreached)]) +
-                                " cannot be reached from start cell " + cellText(grid, start));
-  }
+  requireConnected(grid, s, start, who);
   return s;
 }
 
