@@ -269,7 +269,6 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   Impl& d = *impl_;
   d.heartbeat_reader = d.reader<msg::Heartbeat, Heartbeat>(msg::kHeartbeatsTopic, heartbeat);
   d.reader<msg::ReplicaDigest, ReplicaDigest>(msg::kDigestsTopic, digest);
-  d.reader<msg::Plan, Plan>(msg::kPlansTopic, plan);
   d.reader<msg::Progress, Progress>(msg::kProgressTopic, progress);
   const dds::TypeSupport ack(new msg::ReplanAckPubSubType());
   const dds::TypeSupport commit(new msg::ReplanCommitPubSubType());
@@ -285,6 +284,8 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
     d.addWriter(Writer::plans, plan);
     d.addWriter(Writer::progress, progress);
   } else {
+    // Plans are for the monitor's view; a robot takes every plan from its own replica.
+    d.reader<msg::Plan, Plan>(msg::kPlansTopic, plan);
     d.addWriter(Writer::coverage, dds::TypeSupport(new msg::CoverageStatePubSubType()));
   }
 }

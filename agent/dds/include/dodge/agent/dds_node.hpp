@@ -51,7 +51,7 @@ DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& re
 
 enum class DdsRole {
   robot,    // writes heartbeats, choices, digests, plans, progress, replan acks and commits;
-            // reads all of them
+            // reads all of them but plans (its own replica holds every plan)
   monitor,  // writes coverage state; reads heartbeats, digests, plans, progress, replan commits
 };
 
