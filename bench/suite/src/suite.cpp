@@ -11,6 +11,8 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
+#include <ostream>
 #include <sstream>
 #include <thread>
 #include <utility>
@@ -42,14 +44,231 @@ std::filesystem::path policyPath(const Entry& e) {
   return file.empty() ? policy::defaultPolicyPath() : std::filesystem::path(file);
 }
 
-
-
 // One planning job: team size index, entry, run.
 struct Job {
   std::size_t team = 0;
   int entry = 0;
   int run = 0;
 };
+
+void checkSpec(const SuiteSpec& spec) {
+  if (spec.rows <= 0 || spec.cols <= 0) throw UsageError("bench: map size: expected at least 1x1 cells");
+  if (spec.runs <= 0) throw UsageError("bench: runs: expected at least 1, found " + std::to_string(spec.runs));
+  if (spec.entries.empty()) throw UsageError("bench: no planners to compare");
+  if (spec.robots.empty()) throw UsageError("bench: no team sizes");
+  if (spec.threads <= 0) throw UsageError("bench: threads: expected at least 1, found " + std::to_string(spec.threads));
+}
+
+// Team size outermost, then entry, then run: the order of SuiteResult::runs.
+std::vector<Job> listJobs(const SuiteSpec& spec) {
+  std::vector<Job> jobs;
+  for (std::size_t t = 0; t < spec.robots.size(); ++t) {
+    for (int e = 0; e < static_cast<int>(spec.entries.size()); ++e) {
+      for (int r = 0; r < spec.runs; ++r) jobs.push_back({t, e, r});
+    }
+  }
+  return jobs;
+}
+
+// The order the workers take the jobs in. The learned planner's runs take far the longest: start
+// them first so no thread is left with one at the end. The order changes timings only, never
+// results.
+std::vector<std::size_t> scheduleOrder(const SuiteSpec& spec, const std::vector<Job>& jobs) {
+  std::vector<std::size_t> order(jobs.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto cost = [&](std::size_t j) {
+    return spec.entries[static_cast<std::size_t>(jobs[j].entry)].planner == "dodge" ? spec.robots[jobs[j].team] : -1;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  return order;
+}
+
+// R_m of the policy's greedy episode on the terrain, robots numbered from 0.
+double teamReward(const map::Terrain& terrain, int robots, const policy::LoadedPolicy& p) {
+  std::vector<int> ids(static_cast<std::size_t>(robots));
+  std::iota(ids.begin(), ids.end(), 0);
+  policy::CoverageEnv env(terrain.grid, terrain.starts, ids, p.config.envConfig(true));
+  policy::EpisodeRunner<float> runner(p.config);
+  runner.play(p.params, env, policy::Decoding::kGreedy, nullptr, false);
+  return env.reward();
+}
+
+// What one worker thread builds once and reuses: planners and policies by entry.
+struct WorkerCache {
+  std::map<int, std::unique_ptr<plan::Planner>> planners;
+  std::map<int, policy::LoadedPolicy> policies;
+};
+
+// One suite run: the jobs, their results, and what the worker threads share.
+class SuiteRun {
+ public:
+  SuiteRun(const SuiteSpec& spec, const Progress& progress);
+
+  // Runs every job on spec.threads threads (the caller's among them); rethrows the first error.
+  SuiteResult run();
+
+ private:
+  // A worker: takes the next job until none is left or one failed.
+  void work();
+  // Plans one job into `out`; returns the partition for the examples.
+  plan::Partition runJob(const Job& job, WorkerCache& cache, RunResult& out) const;
+
+  const SuiteSpec& spec_;
+  const Progress& progress_;
+  const std::vector<Job> jobs_;
+  const std::vector<std::size_t> order_;
+  SuiteResult result_;
+  std::vector<std::optional<plan::Partition>> example_of_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> failed_{false};
+  std::exception_ptr error_;
+  std::mutex mutex_;
+  int finished_ = 0;
+};
+
+SuiteRun::SuiteRun(const SuiteSpec& spec, const Progress& progress)
+    : spec_(spec),
+      progress_(progress),
+      jobs_(listJobs(spec)),
+      order_(scheduleOrder(spec, jobs_)),
+      result_{spec, std::vector<RunResult>(jobs_.size()), {}},
+      example_of_(spec.entries.size()) {}
+
+SuiteResult SuiteRun::run() {
+  const int threads = std::min<int>(spec_.threads, static_cast<int>(jobs_.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back([this] { work(); });
+  work();
+  for (auto& t : pool) t.join();
+  if (error_) std::rethrow_exception(error_);
+  for (std::size_t e = 0; e < spec_.entries.size(); ++e) {
+    result_.examples.push_back({static_cast<int>(e), spec_.robots[0], spec_.first_seed, std::move(*example_of_[e])});
+  }
+  return std::move(result_);
+}
+
+void SuiteRun::work() {
+  WorkerCache cache;
+  try {
+    for (std::size_t i = next_++; i < jobs_.size() && !failed_; i = next_++) {
+      const Job& job = jobs_[order_[i]];
+      plan::Partition partition = runJob(job, cache, result_.runs[order_[i]]);
+      const std::lock_guard lock(mutex_);
+      if (job.team == 0 && job.run == 0) example_of_[static_cast<std::size_t>(job.entry)] = std::move(partition);
+      ++finished_;
+      if (progress_) progress_(finished_, static_cast<int>(jobs_.size()));
+    }
+  } catch (...) {
+    const std::lock_guard lock(mutex_);
+    if (!error_) error_ = std::current_exception();
+    failed_ = true;
+  }
+}
+
+plan::Partition SuiteRun::runJob(const Job& job, WorkerCache& cache, RunResult& out) const {
+  const Entry& entry = spec_.entries[static_cast<std::size_t>(job.entry)];
+  auto& planner = cache.planners[job.entry];
+  if (!planner) planner = planners::registry().make(entry.planner, entry.options);
+  const int robots = spec_.robots[job.team];
+  const std::uint64_t seed = spec_.first_seed + static_cast<std::uint64_t>(job.run);
+  const map::Terrain terrain = map::generateTerrain({spec_.rows, spec_.cols, seed, robots});
+  const plan::Problem problem{&terrain.grid, terrain.starts, seed};
+  const auto t0 = std::chrono::steady_clock::now();
+  plan::Partition partition = planner->plan(problem);
+  const auto t1 = std::chrono::steady_clock::now();
+  out.entry = job.entry;
+  out.robots = robots;
+  out.seed = seed;
+  out.metrics = plan::computeMetrics(terrain.grid, partition);
+  out.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
+  if (spec_.team_reward && entry.planner == "dodge") {
+    auto it = cache.policies.find(job.entry);
+    if (it == cache.policies.end()) {
+      it = cache.policies.emplace(job.entry, policy::loadPolicy(policyPath(entry))).first;
+    }
+    out.team_reward = teamReward(terrain, robots, it->second);
+  }
+  return partition;
+}
+
+// The paragraph under the title: the experiment, how to replay a run, the columns' meaning.
+void writeIntro(std::ostream& md, const SuiteSpec& spec) {
+  md << "# dodge bench " << spec.name << "\n\n"
+     << spec.rows << "x" << spec.cols << " cells (" << 2 * spec.rows << "x" << 2 * spec.cols
+     << " mini-cells), outdoor-like terrain with 10% obstacles, random starts; " << spec.runs
+     << " runs per row on terrain seeds " << spec.first_seed << "-" << spec.first_seed + static_cast<std::uint64_t>(spec.runs) - 1
+     << " (run `dodge plan --terrain " << spec.rows << "x" << spec.cols << ":SEED --robots M --planner P --seed SEED` to replay one). "
+     << "Path lengths in mini-cells; ratio = max / ideal max; overlap rate = overlap / coverable cells; plan time in seconds "
+     << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".";
+  // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
+  const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
+  if (dodge != spec.entries.end()) {
+    md << (dodge->options.has("keep-overlap") ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
+       << (!dodge->options.has("no-balance") ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
+  }
+  md << "\n\n";
+}
+
+void writeTableHead(std::ostream& md, const SuiteSpec& spec) {
+  if (spec.team_reward) {
+    md << "| variant | APF | HG | robots | runs | team reward mean | ratio mean | ratio worst | overlap rate mean | full coverage | plan s median |\n"
+       << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  } else {
+    md << "| planner | robots | runs | ideal max | max | min | ratio mean | ratio worst | overlap rate mean | overlap rate worst | "
+          "full coverage | plan s median | plan s p10-p90 |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  }
+}
+
+// The ablation's switches (APF, HG), read once per variant from its policy file; "?" elsewhere.
+std::vector<std::pair<std::string, std::string>> ablationSwitches(const SuiteSpec& spec) {
+  std::vector<std::pair<std::string, std::string>> switches(spec.entries.size(), {"?", "?"});
+  for (std::size_t i = 0; spec.team_reward && i < spec.entries.size(); ++i) {
+    if (spec.entries[i].planner != "dodge") continue;
+    const policy::PolicyConfig config = policy::loadPolicy(policyPath(spec.entries[i])).config;
+    switches[i] = {config.use_apf ? "yes" : "no", config.use_hg ? "yes" : "no"};
+  }
+  return switches;
+}
+
+void writeSummaryRows(std::ostream& md, const SuiteSpec& spec, const std::vector<Summary>& summary) {
+  const std::vector<std::pair<std::string, std::string>> switches = ablationSwitches(spec);
+  for (const Summary& s : summary) {
+    const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
+    if (spec.team_reward) {
+      const auto& [apf, hg] = switches[static_cast<std::size_t>(s.entry)];
+      md << "| " << e.label << " | " << apf << " | " << hg << " | " << s.robots << " | " << s.runs << " | "
+         << (s.team_reward_mean ? format("%.3f", *s.team_reward_mean) : "") << " | " << format("%.4f", s.ratio_mean) << " | "
+         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | " << s.full_coverage_runs << "/"
+         << s.runs << " | " << format("%.3f", s.seconds_median) << " |\n";
+    } else {
+      md << "| " << e.label << " | " << s.robots << " | " << s.runs << " | " << format("%.1f", s.ideal_max) << " | "
+         << format("%.1f", s.max) << " | " << format("%.1f", s.min) << " | " << format("%.4f", s.ratio_mean) << " | "
+         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | "
+         << format("%.3f%%", 100 * s.overlap_worst) << " | " << s.full_coverage_runs << "/" << s.runs << " | "
+         << format("%.3f", s.seconds_median) << " | " << format("%.3f", s.seconds_p10) << "-" << format("%.3f", s.seconds_p90)
+         << " |\n";
+    }
+  }
+}
+
+// For table1, the rows the paper's Table I has, beside its figures.
+void writePaperComparison(std::ostream& md, const SuiteSpec& spec, const std::vector<Summary>& summary) {
+  bool any_paper = false;
+  for (const Summary& s : summary) any_paper = any_paper || paperTable1(spec.entries[static_cast<std::size_t>(s.entry)].planner, s.robots);
+  if (spec.name != "table1" || !any_paper) return;
+  md << "\nBeside the paper's Table I (98x98 mini-cells, 100 runs; its overlap column as printed):\n\n"
+     << "| planner | robots | paper max | ours max | paper min | ours min | paper ratio | ours ratio | paper overlap | ours overlap |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Summary& s : summary) {
+    const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
+    const auto paper = paperTable1(e.planner, s.robots);
+    if (!paper) continue;
+    md << "| " << e.label << " | " << s.robots << " | " << format("%.0f", paper->max) << " | " << format("%.1f", s.max) << " | "
+       << format("%.0f", paper->min) << " | " << format("%.1f", s.min) << " | " << format("%.4g", paper->ratio) << " | "
+       << format("%.4f", s.ratio_mean) << " | " << paper->overlap << " | " << format("%.3f%%", 100 * s.overlap_mean) << " |\n";
+  }
+}
 
 }  // namespace
 
@@ -76,91 +295,8 @@ SuiteSpec defaultSpec(const std::string& name) {
 }
 
 SuiteResult runSuite(const SuiteSpec& spec, const Progress& progress) {
-  if (spec.rows <= 0 || spec.cols <= 0) throw UsageError("bench: map size: expected at least 1x1 cells");
-  if (spec.runs <= 0) throw UsageError("bench: runs: expected at least 1, found " + std::to_string(spec.runs));
-  if (spec.entries.empty()) throw UsageError("bench: no planners to compare");
-  if (spec.robots.empty()) throw UsageError("bench: no team sizes");
-  if (spec.threads <= 0) throw UsageError("bench: threads: expected at least 1, found " + std::to_string(spec.threads));
-
-  std::vector<Job> jobs;
-  for (std::size_t t = 0; t < spec.robots.size(); ++t) {
-    for (int e = 0; e < static_cast<int>(spec.entries.size()); ++e) {
-      for (int r = 0; r < spec.runs; ++r) jobs.push_back({t, e, r});
-    }
-  }
-  // The learned planner's runs take far the longest: start them first so no thread is left
-  // with one at the end. The order changes timings only, never results.
-  std::vector<std::size_t> order(jobs.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto cost = [&](std::size_t j) {
-    return spec.entries[static_cast<std::size_t>(jobs[j].entry)].planner == "dodge" ? spec.robots[jobs[j].team] : -1;
-  };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
-
-  SuiteResult result{spec, std::vector<RunResult>(jobs.size()), {}};
-  std::vector<std::optional<plan::Partition>> example_of(spec.entries.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex mutex;
-  int finished = 0;
-
-  auto worker = [&] {
-    std::map<int, std::unique_ptr<plan::Planner>> built;
-    std::map<int, policy::LoadedPolicy> policies;
-    try {
-      for (std::size_t i = next++; i < jobs.size() && !failed; i = next++) {
-        const Job& job = jobs[order[i]];
-        const Entry& entry = spec.entries[static_cast<std::size_t>(job.entry)];
-        auto& planner = built[job.entry];
-        if (!planner) planner = planners::registry().make(entry.planner, entry.options);
-        const int robots = spec.robots[job.team];
-        const std::uint64_t seed = spec.first_seed + static_cast<std::uint64_t>(job.run);
-        const map::Terrain terrain = map::generateTerrain({spec.rows, spec.cols, seed, robots});
-        const plan::Problem problem{&terrain.grid, terrain.starts, seed};
-        const auto t0 = std::chrono::steady_clock::now();
-        plan::Partition partition = planner->plan(problem);
-        const auto t1 = std::chrono::steady_clock::now();
-        RunResult& out = result.runs[order[i]];
-        out.entry = job.entry;
-        out.robots = robots;
-        out.seed = seed;
-        out.metrics = plan::computeMetrics(terrain.grid, partition);
-        out.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
-        if (spec.team_reward && entry.planner == "dodge") {
-          auto it = policies.find(job.entry);
-          if (it == policies.end()) {
-            it = policies.emplace(job.entry, policy::loadPolicy(policyPath(entry))).first;
-          }
-          const policy::LoadedPolicy& p = it->second;
-          std::vector<int> ids(static_cast<std::size_t>(robots));
-          std::iota(ids.begin(), ids.end(), 0);
-          policy::CoverageEnv env(terrain.grid, terrain.starts, ids, p.config.envConfig(true));
-          policy::EpisodeRunner<float> runner(p.config);
-          runner.play(p.params, env, policy::Decoding::kGreedy, nullptr, false);
-          out.team_reward = env.reward();
-        }
-        const std::lock_guard lock(mutex);
-        if (job.team == 0 && job.run == 0) example_of[static_cast<std::size_t>(job.entry)] = std::move(partition);
-        ++finished;
-        if (progress) progress(finished, static_cast<int>(jobs.size()));
-      }
-    } catch (...) {
-      const std::lock_guard lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  const int threads = std::min<int>(spec.threads, static_cast<int>(jobs.size()));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-  for (std::size_t e = 0; e < spec.entries.size(); ++e) {
-    result.examples.push_back({static_cast<int>(e), spec.robots[0], spec.first_seed, std::move(*example_of[e])});
-  }
-  return result;
+  checkSpec(spec);
+  return SuiteRun(spec, progress).run();
 }
 
 std::vector<Summary> summarize(const SuiteResult& result) {
@@ -233,67 +369,10 @@ std::optional<PaperRow> paperTable1(const std::string& label, int robots) {
 std::string markdownReport(const SuiteResult& result, const std::vector<Summary>& summary) {
   const SuiteSpec& spec = result.spec;
   std::ostringstream md;
-  md << "# dodge bench " << spec.name << "\n\n"
-     << spec.rows << "x" << spec.cols << " cells (" << 2 * spec.rows << "x" << 2 * spec.cols
-     << " mini-cells), outdoor-like terrain with 10% obstacles, random starts; " << spec.runs
-     << " runs per row on terrain seeds " << spec.first_seed << "-" << spec.first_seed + static_cast<std::uint64_t>(spec.runs) - 1
-     << " (run `dodge plan --terrain " << spec.rows << "x" << spec.cols << ":SEED --robots M --planner P --seed SEED` to replay one). "
-     << "Path lengths in mini-cells; ratio = max / ideal max; overlap rate = overlap / coverable cells; plan time in seconds "
-     << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".";
-  // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
-  const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
-  if (dodge != spec.entries.end()) {
-    md << (dodge->options.has("keep-overlap") ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
-       << (!dodge->options.has("no-balance") ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
-  }
-  md << "\n\n";
-  if (spec.team_reward) {
-    md << "| variant | APF | HG | robots | runs | team reward mean | ratio mean | ratio worst | overlap rate mean | full coverage | plan s median |\n"
-       << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  } else {
-    md << "| planner | robots | runs | ideal max | max | min | ratio mean | ratio worst | overlap rate mean | overlap rate worst | "
-          "full coverage | plan s median | plan s p10-p90 |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  }
-  // The ablation's switches, read once per variant from its policy file.
-  std::vector<std::pair<std::string, std::string>> switches(spec.entries.size(), {"?", "?"});
-  for (std::size_t i = 0; spec.team_reward && i < spec.entries.size(); ++i) {
-    if (spec.entries[i].planner != "dodge") continue;
-    const policy::PolicyConfig config = policy::loadPolicy(policyPath(spec.entries[i])).config;
-    switches[i] = {config.use_apf ? "yes" : "no", config.use_hg ? "yes" : "no"};
-  }
-  for (const Summary& s : summary) {
-    const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
-    if (spec.team_reward) {
-      const auto& [apf, hg] = switches[static_cast<std::size_t>(s.entry)];
-      md << "| " << e.label << " | " << apf << " | " << hg << " | " << s.robots << " | " << s.runs << " | "
-         << (s.team_reward_mean ? format("%.3f", *s.team_reward_mean) : "") << " | " << format("%.4f", s.ratio_mean) << " | "
-         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | " << s.full_coverage_runs << "/"
-         << s.runs << " | " << format("%.3f", s.seconds_median) << " |\n";
-    } else {
-      md << "| " << e.label << " | " << s.robots << " | " << s.runs << " | " << format("%.1f", s.ideal_max) << " | "
-         << format("%.1f", s.max) << " | " << format("%.1f", s.min) << " | " << format("%.4f", s.ratio_mean) << " | "
-         << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | "
-         << format("%.3f%%", 100 * s.overlap_worst) << " | " << s.full_coverage_runs << "/" << s.runs << " | "
-         << format("%.3f", s.seconds_median) << " | " << format("%.3f", s.seconds_p10) << "-" << format("%.3f", s.seconds_p90)
-         << " |\n";
-    }
-  }
-  bool any_paper = false;
-  for (const Summary& s : summary) any_paper = any_paper || paperTable1(spec.entries[static_cast<std::size_t>(s.entry)].planner, s.robots);
-  if (spec.name == "table1" && any_paper) {
-    md << "\nBeside the paper's Table I (98x98 mini-cells, 100 runs; its overlap column as printed):\n\n"
-       << "| planner | robots | paper max | ours max | paper min | ours min | paper ratio | ours ratio | paper overlap | ours overlap |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    for (const Summary& s : summary) {
-      const Entry& e = spec.entries[static_cast<std::size_t>(s.entry)];
-      const auto paper = paperTable1(e.planner, s.robots);
-      if (!paper) continue;
-      md << "| " << e.label << " | " << s.robots << " | " << format("%.0f", paper->max) << " | " << format("%.1f", s.max) << " | "
-         << format("%.0f", paper->min) << " | " << format("%.1f", s.min) << " | " << format("%.4g", paper->ratio) << " | "
-         << format("%.4f", s.ratio_mean) << " | " << paper->overlap << " | " << format("%.3f%%", 100 * s.overlap_mean) << " |\n";
-    }
-  }
+  writeIntro(md, spec);
+  writeTableHead(md, spec);
+  writeSummaryRows(md, spec, summary);
+  writePaperComparison(md, spec, summary);
   return md.str();
 }
 
