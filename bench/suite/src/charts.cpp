@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <sstream>
+#include <vector>
 
 #include "dodge/bench/suite.hpp"
 #include "dodge/core/error.hpp"
@@ -67,14 +69,15 @@ std::string num(double v) {
   return buf;
 }
 
-}  // namespace
+// The bar chart's frame in pixels: plot area from left to width - right and top to bottom,
+// the legend in the right margin.
+struct BarFrame {
+  double width = 760, height = 380, left = 64, right = 150, top = 40, bottom = 330;
+};
 
-std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& summary, Measure measure) {
-  const SuiteSpec& spec = result.spec;
-  const double width = 760, height = 380, left = 64, right = 150, top = 40, bottom = 330;
-  const int groups = static_cast<int>(spec.robots.size());
-  const int bars = static_cast<int>(spec.entries.size());
-
+// The value axis: from 0 (ratios from 1) to a round number above the largest bar; plan times on a
+// log axis of whole decades.
+Axis valueAxis(const std::vector<Summary>& summary, Measure measure) {
   double hi = 0, lo = 1e300;
   for (const Summary& s : summary) {
     hi = std::max(hi, value(s, measure));
@@ -91,14 +94,11 @@ std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& s
     axis.lo = std::pow(10.0, std::floor(std::log10(smallest)));
     axis.hi = std::pow(10.0, std::ceil(std::log10(std::max(hi, axis.lo * 10))));
   }
+  return axis;
+}
 
-  std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
-      << width << ' ' << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << spec.name << ", " << spec.rows << "x" << spec.cols << " cells, "
-      << spec.runs << " runs: " << title(measure) << "</text>\n";
-  // Grid lines and tick labels.
+// Grid lines and tick labels.
+void drawTicks(std::ostream& svg, const BarFrame& f, const Axis& axis) {
   std::vector<double> ticks;
   if (axis.log) {
     for (double t = axis.lo; t <= axis.hi * 1.0001; t *= 10) ticks.push_back(t);
@@ -106,34 +106,62 @@ std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& s
     for (int i = 0; i <= 5; ++i) ticks.push_back(axis.lo + (axis.hi - axis.lo) * i / 5.0);
   }
   for (double t : ticks) {
-    const double y = axis.map(t, top, bottom);
-    svg << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << width - right << "\" y2=\"" << y
-        << "\" stroke=\"#ddd\"/>\n<text x=\"" << left - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << num(t) << "</text>\n";
+    const double y = axis.map(t, f.top, f.bottom);
+    svg << "<line x1=\"" << f.left << "\" y1=\"" << y << "\" x2=\"" << f.width - f.right << "\" y2=\"" << y
+        << "\" stroke=\"#ddd\"/>\n<text x=\"" << f.left - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << num(t) << "</text>\n";
   }
-  const double group_w = (width - right - left) / std::max(1, groups);
+}
+
+// One group of bars per team size, labelled below, each bar with its value on top.
+void drawBars(std::ostream& svg, const BarFrame& f, const Axis& axis, const SuiteSpec& spec, const std::vector<Summary>& summary,
+              Measure measure) {
+  const int groups = static_cast<int>(spec.robots.size());
+  const int bars = static_cast<int>(spec.entries.size());
+  const double group_w = (f.width - f.right - f.left) / std::max(1, groups);
   const double bar_w = group_w * 0.8 / std::max(1, bars);
   for (int g = 0; g < groups; ++g) {
-    const double gx = left + g * group_w + group_w * 0.1;
-    svg << "<text x=\"" << gx + group_w * 0.4 << "\" y=\"" << bottom + 18 << "\" text-anchor=\"middle\">" << spec.robots[static_cast<std::size_t>(g)]
+    const double gx = f.left + g * group_w + group_w * 0.1;
+    svg << "<text x=\"" << gx + group_w * 0.4 << "\" y=\"" << f.bottom + 18 << "\" text-anchor=\"middle\">" << spec.robots[static_cast<std::size_t>(g)]
         << " robots</text>\n";
     for (const Summary& s : summary) {
       if (s.robots != spec.robots[static_cast<std::size_t>(g)]) continue;
       const double v = value(s, measure);
       const double x = gx + s.entry * bar_w;
-      const double y = axis.map(v, top, bottom);
-      svg << "<rect x=\"" << x << "\" y=\"" << std::min(y, bottom) << "\" width=\"" << bar_w * 0.9 << "\" height=\""
-          << std::max(0.0, bottom - y) << "\" fill=\"" << io::robotColour(s.entry) << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n"
-          << "<text x=\"" << x + bar_w * 0.45 << "\" y=\"" << std::min(y, bottom) - 3 << "\" text-anchor=\"middle\" font-size=\"9\">"
+      const double y = axis.map(v, f.top, f.bottom);
+      svg << "<rect x=\"" << x << "\" y=\"" << std::min(y, f.bottom) << "\" width=\"" << bar_w * 0.9 << "\" height=\""
+          << std::max(0.0, f.bottom - y) << "\" fill=\"" << io::robotColour(s.entry) << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n"
+          << "<text x=\"" << x + bar_w * 0.45 << "\" y=\"" << std::min(y, f.bottom) - 3 << "\" text-anchor=\"middle\" font-size=\"9\">"
           << num(v) << "</text>\n";
     }
   }
-  svg << "<line x1=\"" << left << "\" y1=\"" << bottom << "\" x2=\"" << width - right << "\" y2=\"" << bottom << "\" stroke=\"#333\"/>\n";
+}
+
+void drawLegend(std::ostream& svg, const BarFrame& f, const SuiteSpec& spec) {
+  const int bars = static_cast<int>(spec.entries.size());
   for (int e = 0; e < bars; ++e) {
-    const double y = top + 10 + e * 20;
-    svg << "<rect x=\"" << width - right + 16 << "\" y=\"" << y - 10 << "\" width=\"14\" height=\"14\" fill=\"" << io::robotColour(e)
-        << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n<text x=\"" << width - right + 36 << "\" y=\"" << y + 2 << "\">"
+    const double y = f.top + 10 + e * 20;
+    svg << "<rect x=\"" << f.width - f.right + 16 << "\" y=\"" << y - 10 << "\" width=\"14\" height=\"14\" fill=\"" << io::robotColour(e)
+        << "\" stroke=\"#555\" stroke-width=\"0.5\"/>\n<text x=\"" << f.width - f.right + 36 << "\" y=\"" << y + 2 << "\">"
         << spec.entries[static_cast<std::size_t>(e)].label << "</text>\n";
   }
+}
+
+}  // namespace
+
+std::string barChartSvg(const SuiteResult& result, const std::vector<Summary>& summary, Measure measure) {
+  const SuiteSpec& spec = result.spec;
+  const BarFrame f;
+  const Axis axis = valueAxis(summary, measure);
+  std::ostringstream svg;
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height << "\" viewBox=\"0 0 "
+      << f.width << ' ' << f.height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << f.left << "\" y=\"20\" font-size=\"14\">" << spec.name << ", " << spec.rows << "x" << spec.cols << " cells, "
+      << spec.runs << " runs: " << title(measure) << "</text>\n";
+  drawTicks(svg, f, axis);
+  drawBars(svg, f, axis, spec, summary, measure);
+  svg << "<line x1=\"" << f.left << "\" y1=\"" << f.bottom << "\" x2=\"" << f.width - f.right << "\" y2=\"" << f.bottom << "\" stroke=\"#333\"/>\n";
+  drawLegend(svg, f, spec);
   svg << "</svg>\n";
   return svg.str();
 }
