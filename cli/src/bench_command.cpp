@@ -140,6 +140,94 @@ void writeExample(const bench::SuiteResult& result, const bench::Example& ex, co
   io::writeTextFile(path, io::planToSvg(record));
 }
 
+// --robots LIST: team sizes >= 1.
+std::vector<int> parseTeamSizes(const std::string& list) {
+  std::vector<int> robots;
+  for (const std::string& item : splitList(list)) {
+    int m = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), m);
+    if (ec != std::errc() || end != item.data() + item.size() || m < 1) {
+      throw UsageError("--robots: expected a comma-separated list of team sizes >= 1, found '" + list + "'");
+    }
+    robots.push_back(m);
+  }
+  return robots;
+}
+
+// The ablation's variants: --variants LABEL=FILE,... or the defaults, each policy file present.
+void setAblationEntries(bench::SuiteSpec& spec, const Args& args) {
+  if (args.has("--planners")) throw UsageError("--planners: the ablation compares policies; use --variants LABEL=FILE,...");
+  if (const auto list = args.value("--variants")) {
+    spec.entries.clear();
+    for (const std::string& item : splitList(*list)) {
+      const auto eq = item.find('=');
+      if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
+        throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
+      }
+      spec.entries.push_back(bench::ablationVariant(item.substr(0, eq), item.substr(eq + 1)));
+    }
+  }
+  for (const bench::Entry& e : spec.entries) {
+    const std::string policy = e.options.text("policy").value_or("");
+    if (!std::filesystem::exists(policy)) {
+      throw InputError(policy + ": ablation variant '" + e.label + "': no such policy file\n"
+                       "hint: train the variants (configs/policy/README.md, \"Ablation\") or pass --variants LABEL=FILE,...");
+    }
+  }
+}
+
+// The planners of --planners LIST or the defaults, each with its options from the command line.
+void setPlannerEntries(bench::SuiteSpec& spec, const Args& args) {
+  if (args.has("--variants")) throw UsageError("--variants: only the ablation takes variants");
+  if (const auto list = args.value("--planners")) {
+    spec.entries.clear();
+    for (const std::string& item : splitList(*list)) spec.entries.push_back({item, plannerNamed(item, "--planners").name, {}});
+  }
+  for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, plannerNamed(e.planner, "--planners"), kOwnOptions);
+}
+
+// The experiment `name` as the command line changes it.
+bench::SuiteSpec suiteSpec(const std::string& name, const Args& args) {
+  bench::SuiteSpec spec = bench::defaultSpec(name);
+  spec.runs = static_cast<int>(args.integer("--runs", 1, 100000, spec.runs));
+  spec.first_seed = static_cast<std::uint64_t>(args.integer("--first-seed", 1, 1LL << 62, 1));
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  spec.threads = static_cast<int>(args.integer("--threads", 1, 1024, cores));
+  if (const auto size = args.value("--size")) {
+    const map::TerrainSpec t = map::parseTerrainSpec(*size + ":1", "--size");
+    spec.rows = t.rows;
+    spec.cols = t.cols;
+  }
+  if (const auto list = args.value("--robots")) spec.robots = parseTeamSizes(*list);
+  if (name == "ablation") {
+    setAblationEntries(spec, args);
+  } else {
+    setPlannerEntries(spec, args);
+  }
+  return spec;
+}
+
+// Everything but report.md into `dir`: the CSV files, the charts and one example per entry.
+void writeFiles(const std::filesystem::path& dir, const bench::SuiteResult& result, const std::vector<bench::Summary>& summary) {
+  const bench::SuiteSpec& spec = result.spec;
+  io::writeTextFile(dir / "runs.csv", bench::runsCsv(result));
+  io::writeTextFile(dir / "summary.csv", bench::summaryCsv(result, summary));
+  io::writeTextFile(dir / "ratio.svg", bench::barChartSvg(result, summary, bench::Measure::kRatio));
+  io::writeTextFile(dir / "overlap.svg", bench::barChartSvg(result, summary, bench::Measure::kOverlap));
+  io::writeTextFile(dir / "plan-time.svg", bench::barChartSvg(result, summary, bench::Measure::kPlanSeconds));
+  if (spec.team_reward) {
+    io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
+    std::vector<bench::Curve> curves;
+    for (const bench::Entry& e : spec.entries) {
+      if (const auto csv = curveOf(e.options.text("policy").value_or(""))) curves.push_back({e.label, csv->string()});
+    }
+    if (curves.size() == spec.entries.size()) io::writeTextFile(dir / "learning-curves.svg", bench::learningCurvesSvg(curves));
+  }
+  for (const bench::Example& ex : result.examples) {
+    writeExample(result, ex, dir / ("example-" + spec.entries[static_cast<std::size_t>(ex.entry)].label + ".svg"));
+  }
+}
+
 }  // namespace
 
 int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
@@ -157,54 +245,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     out << benchHelp();
     return 0;
   }
-  bench::SuiteSpec spec = bench::defaultSpec(name);
-  spec.runs = static_cast<int>(args.integer("--runs", 1, 100000, spec.runs));
-  spec.first_seed = static_cast<std::uint64_t>(args.integer("--first-seed", 1, 1LL << 62, 1));
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  spec.threads = static_cast<int>(args.integer("--threads", 1, 1024, cores));
-  if (const auto size = args.value("--size")) {
-    const map::TerrainSpec t = map::parseTerrainSpec(*size + ":1", "--size");
-    spec.rows = t.rows;
-    spec.cols = t.cols;
-  }
-  if (const auto list = args.value("--robots")) {
-    spec.robots.clear();
-    for (const std::string& item : splitList(*list)) {
-      int m = 0;
-      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), m);
-      if (ec != std::errc() || end != item.data() + item.size() || m < 1) {
-        throw UsageError("--robots: expected a comma-separated list of team sizes >= 1, found '" + *list + "'");
-      }
-      spec.robots.push_back(m);
-    }
-  }
-  if (name == "ablation") {
-    if (args.has("--planners")) throw UsageError("--planners: the ablation compares policies; use --variants LABEL=FILE,...");
-    if (const auto list = args.value("--variants")) {
-      spec.entries.clear();
-      for (const std::string& item : splitList(*list)) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos || !isLabel(item.substr(0, eq)) || eq + 1 == item.size()) {
-          throw UsageError("--variants: expected LABEL=FILE with LABEL of letters, digits, '-' or '_', found '" + item + "'");
-        }
-        spec.entries.push_back(bench::ablationVariant(item.substr(0, eq), item.substr(eq + 1)));
-      }
-    }
-    for (const bench::Entry& e : spec.entries) {
-      const std::string policy = e.options.text("policy").value_or("");
-      if (!std::filesystem::exists(policy)) {
-        throw InputError(policy + ": ablation variant '" + e.label + "': no such policy file\n"
-                         "hint: train the variants (configs/policy/README.md, \"Ablation\") or pass --variants LABEL=FILE,...");
-      }
-    }
-  } else {
-    if (args.has("--variants")) throw UsageError("--variants: only the ablation takes variants");
-    if (const auto list = args.value("--planners")) {
-      spec.entries.clear();
-      for (const std::string& item : splitList(*list)) spec.entries.push_back({item, plannerNamed(item, "--planners").name, {}});
-    }
-    for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, plannerNamed(e.planner, "--planners"), kOwnOptions);
-  }
+  const bench::SuiteSpec spec = suiteSpec(name, args);
   const std::filesystem::path dir = args.valueOr("--out", "out/bench/" + name);
   std::filesystem::create_directories(dir);
 
@@ -218,22 +259,7 @@ int benchCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
 
   const std::string report = bench::markdownReport(result, summary);
   io::writeTextFile(dir / "report.md", report);
-  io::writeTextFile(dir / "runs.csv", bench::runsCsv(result));
-  io::writeTextFile(dir / "summary.csv", bench::summaryCsv(result, summary));
-  io::writeTextFile(dir / "ratio.svg", bench::barChartSvg(result, summary, bench::Measure::kRatio));
-  io::writeTextFile(dir / "overlap.svg", bench::barChartSvg(result, summary, bench::Measure::kOverlap));
-  io::writeTextFile(dir / "plan-time.svg", bench::barChartSvg(result, summary, bench::Measure::kPlanSeconds));
-  if (spec.team_reward) {
-    io::writeTextFile(dir / "team-reward.svg", bench::barChartSvg(result, summary, bench::Measure::kTeamReward));
-    std::vector<bench::Curve> curves;
-    for (const bench::Entry& e : spec.entries) {
-      if (const auto csv = curveOf(e.options.text("policy").value_or(""))) curves.push_back({e.label, csv->string()});
-    }
-    if (curves.size() == spec.entries.size()) io::writeTextFile(dir / "learning-curves.svg", bench::learningCurvesSvg(curves));
-  }
-  for (const bench::Example& ex : result.examples) {
-    writeExample(result, ex, dir / ("example-" + spec.entries[static_cast<std::size_t>(ex.entry)].label + ".svg"));
-  }
+  writeFiles(dir, result, summary);
   out << report << "\nwrote " << (dir / "report.md").string() << ", runs.csv, summary.csv and charts\n";
 
   int incomplete = 0;

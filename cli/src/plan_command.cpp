@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -68,32 +69,24 @@ void printMetricsTable(std::ostream& out, const std::string& planner, const plan
   out << row;
 }
 
-}  // namespace
-
-int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
-  PlannerFlags flags = plannerFlags(kOwnOptions);
-  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg",
-                       "--routes"});
-  flags.switches.insert("--help");
-  const Args args("dodge plan", argv, flags.valued, flags.switches);
-  if (args.has("--help")) {
-    out << planHelp();
-    return 0;
-  }
-  const Scenario s = loadScenario(args);
+// The planner --planner names, built with its options from the command line; --threads
+// defaults to every core here.
+std::unique_ptr<plan::Planner> makePlanner(const Args& args) {
   const plan::PlannerInfo& info = plannerNamed(args.valueOr("--planner", "darp"), "--planner");
   plan::OptionValues options = plannerOptionValues(args, info, kOwnOptions);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const long long threads = args.integer("--threads", 1, 1024, cores);
   if (info.option("threads") != nullptr) options.setInteger("threads", threads);
-  const auto planner = info.make(options);
-  const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
+  return info.make(options);
+}
 
+// The timed partition, each robot's STC route and the metrics.
+io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, const plan::Problem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   io::PlanRecord record;
-  record.partition = planner->plan(problem);
+  record.partition = planner.plan(problem);
   const auto t1 = std::chrono::steady_clock::now();
-  record.planner = std::string(planner->name());
+  record.planner = std::string(planner.name());
   record.map_source = s.source;
   record.grid = &s.grid;
   record.robot_ids = s.robot_ids;
@@ -103,7 +96,11 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   for (std::size_t k = 0; k < s.starts.size(); ++k) {
     record.routes.push_back({s.robot_ids[k], route::buildStcRoute(s.grid, record.partition.subareas[k].cells, s.starts[k])});
   }
+  return record;
+}
 
+// The map, one line per robot and the metrics table.
+void printPlan(std::ostream& out, const Scenario& s, const io::PlanRecord& record) {
   out << "map: " << s.source << ", " << s.grid.rows() << "x" << s.grid.cols() << " cells, " << s.grid.freeCount()
       << " free; planner " << record.planner << "; " << s.starts.size() << " robots\n\n";
   out << "robot  start       cells  route  turns\n";
@@ -117,7 +114,10 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   }
   out << '\n';
   printMetricsTable(out, record.planner, record.metrics);
+}
 
+// The files --out, --svg and --routes ask for.
+void writeRequestedFiles(std::ostream& out, const Args& args, const Scenario& s, const io::PlanRecord& record) {
   if (const auto path = args.value("--out")) {
     io::writeTextFile(*path, io::planToJson(record).dump(1) + "\n");
     out << "wrote " << *path << '\n';
@@ -132,6 +132,26 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
     io::writeTextFile(*path, csv.str());
     out << "wrote " << *path << '\n';
   }
+}
+
+}  // namespace
+
+int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
+  PlannerFlags flags = plannerFlags(kOwnOptions);
+  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg",
+                       "--routes"});
+  flags.switches.insert("--help");
+  const Args args("dodge plan", argv, flags.valued, flags.switches);
+  if (args.has("--help")) {
+    out << planHelp();
+    return 0;
+  }
+  const Scenario s = loadScenario(args);
+  const auto planner = makePlanner(args);
+  const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
+  const io::PlanRecord record = planScenario(s, *planner, problem);
+  printPlan(out, s, record);
+  writeRequestedFiles(out, args, s, record);
   return record.metrics.full_coverage ? exit_status::kOk : exit_status::kFailed;
 }
 
