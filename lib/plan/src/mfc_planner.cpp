@@ -110,15 +110,15 @@ class MfcRun {
   const std::size_t n_;
   const std::size_t m_;
   const int free_cells_;
-  BfsTree forest_;          // the contracted root's BFS tree
-  std::vector<BfsTree> own_;  // each robot's own BFS tree, for distances and paths
+  BfsTree forest_;             // the contracted root's BFS tree
+  std::vector<BfsTree> own_;   // each robot's own BFS tree, for distances and paths
   std::vector<int> start_of_;  // robot whose start the cell is
   std::vector<int> root_of_;   // the robot whose forest tree holds each cell: the same for every bound
 
-  std::vector<int> weight_;
+  std::vector<int> weight_;      // cells of the uncut subtree under each cell
   std::vector<int> comp_;        // component of a cell, -1 in a residual tree
   std::vector<int> comp_index_;  // component cut at the cell, -1 where none is
-  std::vector<char> in_tree_;
+  std::vector<char> in_tree_;    // cells of the robot's tree being joined
 };
 
 MfcRun::MfcRun(const Problem& problem)
