@@ -94,9 +94,9 @@ PlannerInfo baseline(std::string name, std::string summary) {
 
 void registerBaselinePlanners(PlannerRegistry& registry) {
   registry.add(baseline<VoronoiPlanner>("voronoi", "each free cell to the robot with the nearest start (geodesic)"));
-  registry.add(baseline<DarpPlanner>("darp", "DARP: iterative balancing of distance-based regions"));
-  registry.add(baseline<MfcPlanner>("mfc", "MFC: a minimum spanning forest, one tree per robot, balanced"));
-  registry.add(baseline<AwstcPlanner>("awstc", "AWSTC: area-weighted spanning tree coverage"));
+  registry.add(baseline<DarpPlanner>("darp", "DARP: distance-based regions balanced iteratively to equal sizes"));
+  registry.add(baseline<MfcPlanner>("mfc", "MFC: multi-robot forest coverage, a rooted min-max tree cover"));
+  registry.add(baseline<AwstcPlanner>("awstc", "AWSTC: artificially weighted spanning tree coverage"));
 }
 
 }  // namespace dodge::plan

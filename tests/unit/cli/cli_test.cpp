@@ -14,6 +14,7 @@
 #include "dodge/map/default_map.hpp"
 #include "dodge/map/map_io.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/planners/registry.hpp"
 #include "temp_dir.hpp"
 
 namespace dodge::cli {
@@ -182,6 +183,26 @@ TEST(Cli, EveryCommandHasHelp) {
     EXPECT_EQ(r.out.rfind("usage: dodge ", 0), 0U) << r.out;
   }
   EXPECT_EQ(dodge({"--help"}).status, 0);
+}
+
+// The help texts come from the planner registry: every planner with its summary, every option
+// under the planners that read it, and the commands accept exactly those options.
+TEST(Cli, HelpListsEveryRegisteredPlannerAndItsOptions) {
+  const std::string plan = dodge({"plan", "--help"}).out;
+  const std::string bench = dodge({"bench", "--help"}).out;
+  for (const auto& p : planners::registry().planners()) {
+    EXPECT_NE(plan.find("  " + p.name), std::string::npos) << p.name;
+    EXPECT_NE(plan.find(p.summary), std::string::npos) << p.name;
+    EXPECT_NE(bench.find(p.name), std::string::npos) << p.name;
+    for (const auto& o : p.options) {
+      if (o.name == "threads") continue;  // each command spells its own --threads
+      EXPECT_NE(plan.find("--" + o.name), std::string::npos) << o.name;
+      EXPECT_NE(plan.find(p.name + ": " + o.help.front()), std::string::npos) << o.name;
+      EXPECT_NE(bench.find("--" + o.name), std::string::npos) << o.name;
+    }
+  }
+  // An option no planner declares is an unknown option.
+  EXPECT_EQ(dodge({"plan", "--planner", "voronoi", "--iterations", "5"}).status, 2);
 }
 
 TEST(Cli, BenchWritesTheReportTablesAndCharts) {
