@@ -11,7 +11,7 @@ function(dodge_set_warnings target)
   endif()
 endfunction()
 
-# dodge_add_gtest(NAME SOURCES a.cpp b.cpp LIBS dodge::common)
+# dodge_add_gtest(NAME SOURCES a.cpp b.cpp LIBS dodge::map)
 # One test executable; each TEST becomes its own ctest entry. Test data paths come in by
 # compile definition so tests do not depend on the working directory.
 function(dodge_add_gtest name)

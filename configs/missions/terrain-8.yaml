@@ -1,6 +1,6 @@
 # Mission: 8 robots cover a generated 20 x 20-cell outdoor terrain (the paper's section V-A setting:
 # 10% obstacles at random, free space kept in one piece). The seed fixes the terrain on every
-# machine, so the robots need no map file. Keys: common/include/dodge/config/mission.hpp.
+# machine, so the robots need no map file. Keys: lib/config/include/dodge/config/mission.hpp.
 #
 # The terrain of seed 7 ('#' obstacle, digits the starts below):
 #      col 0         1

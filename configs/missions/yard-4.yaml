@@ -2,7 +2,7 @@
 # Every robot reads this same file: dodge-agent --mission configs/missions/yard-4.yaml --id K [--domain D]
 # Robots whose missions differ (map, starts, policy bytes or any option below; not comments or
 # layout) refuse each other. Every key is checked and unknown keys are rejected; the keys are
-# documented in common/include/dodge/config/mission.hpp.
+# documented in lib/config/include/dodge/config/mission.hpp.
 
 # The map: exactly one of
 #   file: a ROS map_server .yaml (with its PGM) or a text map (.txt), relative to this file's folder

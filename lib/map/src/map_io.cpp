@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The shared message, file and YAML helpers (common/src/core/yaml_support.hpp).
+// The shared message, file and YAML helpers (dodge/core/yaml_support.hpp).
 
 using detail::fail;
 using detail::formatNumber;  // shortest round-trip text, so a saved map keeps its exact geometry

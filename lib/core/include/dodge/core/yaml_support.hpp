@@ -1,7 +1,7 @@
 #pragma once
-// Internal to dodge_common: what the file loaders (ROS maps, missions) share so that every bad
-// input is reported in one form, "file:line:col: field: expected ..., found ..." with an optional
-// "hint:" line (STYLE.md, errors). The yaml-cpp traps are handled here once: marks are 0-based,
+// For dodge's own file readers (ROS maps, missions), not a public API: what they share so that
+// every bad input is reported in one form, "file:line:col: field: expected ..., found ..."
+// with an optional "hint:" line (STYLE.md, errors). The yaml-cpp traps are handled here once: marks are 0-based,
 // parser errors carry no file name, a missing key has no mark (its parent's place is used),
 // non-const operator[] inserts keys (values are only read through YamlMap), and unknown keys are
 // silently ignored unless rejected (YamlMap rejects them, with a did-you-mean hint).
