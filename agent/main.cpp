@@ -19,17 +19,17 @@ int main(int argc, char** argv) {
     const auto options = dodge::agent::parseAgentArgs(std::vector<std::string>(argv + 1, argv + argc));
     if (!options) {
       std::cout << dodge::agent::kAgentUsage;
-      return dodge::agent::kExitOk;
+      return dodge::exit_status::kOk;
     }
     return dodge::agent::runAgent(*options, stop_signal, std::cerr);
   } catch (const dodge::UsageError& e) {
     std::cerr << e.what() << "\n";
-    return dodge::agent::kExitUsage;
+    return dodge::exit_status::kUsage;
   } catch (const dodge::Error& e) {
     std::cerr << e.what() << "\n";
-    return dodge::agent::kExitError;
+    return dodge::exit_status::kFailed;
   } catch (const std::exception& e) {
     std::cerr << "dodge-agent: internal error: " << e.what() << "\n";
-    return dodge::agent::kExitInternal;
+    return dodge::exit_status::kInternal;
   }
 }

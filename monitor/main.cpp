@@ -19,17 +19,17 @@ int main(int argc, char** argv) {
     const auto options = dodge::monitor::parseMonitorArgs(std::vector<std::string>(argv + 1, argv + argc));
     if (!options) {
       std::cout << dodge::monitor::kMonitorUsage;
-      return dodge::monitor::kExitComplete;
+      return dodge::exit_status::kOk;
     }
     return dodge::monitor::runMonitor(*options, stop_signal, std::cout, std::cerr);
   } catch (const dodge::UsageError& e) {
     std::cerr << e.what() << "\n";
-    return dodge::monitor::kExitUsage;
+    return dodge::exit_status::kUsage;
   } catch (const dodge::Error& e) {
     std::cerr << e.what() << "\n";
-    return dodge::monitor::kExitIncomplete;
+    return dodge::exit_status::kFailed;
   } catch (const std::exception& e) {
     std::cerr << "dodge-monitor: internal error: " << e.what() << "\n";
-    return dodge::monitor::kExitInternal;
+    return dodge::exit_status::kInternal;
   }
 }

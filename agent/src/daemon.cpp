@@ -162,7 +162,7 @@ class AgentRun {
     robot_.leave(Clock::now());
     log_.line(me_ + "stopped by signal " + std::to_string(sig) + " while " + std::string(toString(robot_.phase())) +
               "; announced leaving");
-    return robot_.phase() == RobotPhase::finished ? kExitOk : kExitSignalBase + sig;
+    return robot_.phase() == RobotPhase::finished ? exit_status::kOk : exit_status::kSignalBase + sig;
   }
 
   // A new route is logged and written; death and the end of the route are acted on. Returns the
@@ -175,7 +175,7 @@ class AgentRun {
       node_.flush(kFlushTimeout);
       robot_.leave(Clock::now());
       log_.line(me_ + "declared dead by the fleet: takes no cells; leaving");
-      return kExitDeclaredDead;
+      return exit_status::kDeclaredDead;
     }
     if (phase_ == RobotPhase::finished) {
       finished_at_ = now;
@@ -215,7 +215,7 @@ class AgentRun {
     log_.line(me_ + "not every robot heard within " + std::to_string(mission_.timing.start_timeout_s) +
               " s (timing.start_timeout_s); missing: " + idList(robot_.protocol().unheardRobots()) +
               "; dropped messages: " + robot_.protocol().rejections().summary());
-    return kExitStartTimeout;
+    return exit_status::kStartTimeout;
   }
 
   int fleetDone() {
@@ -223,7 +223,7 @@ class AgentRun {
     if (!node_.flush(kFlushTimeout)) log_.line(me_ + "some readers did not acknowledge the last messages in time");
     robot_.leave(Clock::now());
     log_.line(me_ + "fleet done; leaving");
-    return kExitOk;
+    return exit_status::kOk;
   }
 
   const AgentOptions& options_;

@@ -9,7 +9,7 @@ namespace dodge::agent {
 
 bool PlanRecorder::recordIfPlanned(const Protocol& protocol, FleetLedger& ledger) {
   if (protocol.state() != ProtocolState::planned) return false;
-  if (recorded_any_ && protocol.epoch() < next_epoch_) return false;
+  if (protocol.epoch() < next_epoch_) return false;
   const policy::CoverageEnv& replica = protocol.replica();
   plan::Partition partition = replica.partition();
   plan::runPostPass(replica.grid(), protocol.problem().starts, partition,
@@ -18,7 +18,6 @@ bool PlanRecorder::recordIfPlanned(const Protocol& protocol, FleetLedger& ledger
   for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
   ledger.recordPlan(protocol.problem(), subareas);
   next_epoch_ = protocol.epoch() + 1;
-  recorded_any_ = true;
   return true;
 }
 

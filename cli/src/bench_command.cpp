@@ -181,9 +181,9 @@ void setPlannerEntries(bench::SuiteSpec& spec, const Args& args) {
   if (args.has("--variants")) throw UsageError("--variants: only the ablation takes variants");
   if (const auto list = args.value("--planners")) {
     spec.entries.clear();
-    for (const std::string& item : splitList(*list)) spec.entries.push_back({item, plannerNamed(item, "--planners").name, {}});
+    for (const std::string& item : splitList(*list)) spec.entries.push_back({item, planners::registry().at(item, "--planners").name, {}});
   }
-  for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, plannerNamed(e.planner, "--planners"), kOwnOptions);
+  for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, planners::registry().at(e.planner, "--planners"), kOwnOptions);
 }
 
 // The experiment `name` as the command line changes it.

@@ -31,9 +31,7 @@ std::string planHelp() {
   std::string list;
   for (const auto& p : registry.planners()) {
     known += (known.empty() ? "" : "|") + p.name;
-    std::string head = "  " + p.name;
-    head.append(head.size() < 24 ? 24 - head.size() : 1, ' ');
-    list += head + p.summary + "\n";
+    list += helpHead(p.name) + p.summary + "\n";
   }
   return "usage: dodge plan [--map FILE | --terrain RxC:SEED --robots N] [--starts ...] [--planner " + known +
          "]\n"
@@ -72,7 +70,7 @@ void printMetricsTable(std::ostream& out, const std::string& planner, const plan
 // The planner --planner names, built with its options from the command line; --threads
 // defaults to every core here.
 std::unique_ptr<plan::Planner> makePlanner(const Args& args) {
-  const plan::PlannerInfo& info = plannerNamed(args.valueOr("--planner", "darp"), "--planner");
+  const plan::PlannerInfo& info = planners::registry().at(args.valueOr("--planner", "darp"), "--planner");
   plan::OptionValues options = plannerOptionValues(args, info, kOwnOptions);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const long long threads = args.integer("--threads", 1, 1024, cores);

@@ -1,12 +1,13 @@
 #include "planner_options.hpp"
 
-#include "dodge/core/error.hpp"
 #include "dodge/planners/registry.hpp"
 
 namespace dodge::cli::detail {
 namespace {
 
 using Kind = plan::OptionSpec::Kind;
+
+constexpr std::size_t kTextColumn = 24;  // where the commands' help texts start
 
 std::string flagOf(const plan::OptionSpec& o) { return "--" + o.name; }
 
@@ -30,26 +31,22 @@ PlannerFlags plannerFlags(const std::set<std::string>& own) {
   return flags;
 }
 
+std::string helpHead(const std::string& head) {
+  std::string out = "  " + head;
+  out.append(out.size() < kTextColumn ? kTextColumn - out.size() : 1, ' ');
+  return out;
+}
+
 std::string plannerOptionsHelp(const std::set<std::string>& own) {
-  constexpr std::size_t kTextColumn = 24;
   std::string out;
   for (const auto& o : planners::registry().allOptions()) {
     if (own.count(o.name) > 0) continue;
-    std::string head = "  " + flagOf(o) + (o.value_name.empty() ? "" : " " + o.value_name);
-    head.append(head.size() < kTextColumn ? kTextColumn - head.size() : 1, ' ');
+    const std::string head = helpHead(flagOf(o) + (o.value_name.empty() ? "" : " " + o.value_name));
     for (std::size_t i = 0; i < o.help.size(); ++i) {
       out += (i == 0 ? head + readers(o.name) + ": " : std::string(kTextColumn, ' ')) + o.help[i] + "\n";
     }
   }
   return out;
-}
-
-const plan::PlannerInfo& plannerNamed(const std::string& name, const std::string& flag) {
-  const plan::PlannerRegistry& registry = planners::registry();
-  if (const plan::PlannerInfo* p = registry.find(name)) return *p;
-  std::string known;
-  for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-  throw UsageError(flag + ": expected one of " + known + ", found '" + name + "'");
 }
 
 plan::OptionValues plannerOptionValues(const Args& args, const plan::PlannerInfo& planner, const std::set<std::string>& own) {

@@ -22,8 +22,8 @@ PlannerFlags plannerFlags(const std::set<std::string>& own = {});
 // starting with the planners that read it ("dodge: ...").
 std::string plannerOptionsHelp(const std::set<std::string>& own = {});
 
-// The planner registered as `name`; UsageError "FLAG: expected one of voronoi, ..., found 'x'".
-const plan::PlannerInfo& plannerNamed(const std::string& name, const std::string& flag);
+// "  HEAD" padded to the column where help texts start, for the first line of an entry.
+std::string helpHead(const std::string& head);
 
 // The values given for the options `planner` declares, checked against their ranges
 // (UsageError "--threads: expected an integer in [1, 1024], found 'x'").

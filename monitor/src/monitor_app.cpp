@@ -170,9 +170,9 @@ struct Ending {
 // Whether the mission is over at `now`, and how: complete, past the deadline, or the fleet gone.
 std::optional<Ending> missionEnd(const FleetView& view, Clock::time_point now, Clock::time_point deadline,
                                  int timeout_s) {
-  if (view.complete() && view.allFinished()) return Ending{kExitComplete, "mission complete"};
-  if (now >= deadline) return Ending{kExitIncomplete, "timeout after " + std::to_string(timeout_s) + " s (--timeout)"};
-  if (fleetGone(view, now)) return Ending{kExitIncomplete, "every robot has left or fallen silent"};
+  if (view.complete() && view.allFinished()) return Ending{exit_status::kOk, "mission complete"};
+  if (now >= deadline) return Ending{exit_status::kFailed, "timeout after " + std::to_string(timeout_s) + " s (--timeout)"};
+  if (fleetGone(view, now)) return Ending{exit_status::kFailed, "every robot has left or fallen silent"};
   return std::nullopt;
 }
 

@@ -60,11 +60,11 @@ const PlannerInfo* PlannerRegistry::find(std::string_view name) const {
   return nullptr;
 }
 
-const PlannerInfo& PlannerRegistry::at(std::string_view name) const {
+const PlannerInfo& PlannerRegistry::at(std::string_view name, std::string_view field) const {
   if (const PlannerInfo* p = find(name)) return *p;
   std::string known;
   for (const auto& p : planners_) known += (known.empty() ? "" : ", ") + p.name;
-  throw UsageError("planner: expected one of " + known + ", found '" + std::string(name) + "'");
+  throw UsageError(std::string(field) + ": expected one of " + known + ", found '" + std::string(name) + "'");
 }
 
 std::unique_ptr<Planner> PlannerRegistry::make(std::string_view name, const OptionValues& values) const {

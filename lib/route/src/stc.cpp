@@ -39,15 +39,7 @@ constexpr int kFewestTurns = 4;
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-std::string cellText(const map::CellGrid& grid, map::CellId id) {
-  const map::Cell c = grid.cell(id);
-  std::string s = "(";  // appended, not "(" + std::string: GCC 12 gives a false -Wrestrict on that
-  s += std::to_string(c.row);
-  s += ", ";
-  s += std::to_string(c.col);
-  s += ')';
-  return s;
-}
+std::string cellText(const map::CellGrid& grid, map::CellId id) { return map::cellText(grid.cell(id)); }
 
 // A tree edge seen from its first cell: the neighbour lies on `side` of `cell` (local ids).
 struct SideEdge {

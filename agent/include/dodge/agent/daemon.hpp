@@ -16,14 +16,7 @@
 
 namespace dodge::agent {
 
-// Exit statuses of dodge-agent (also in its --help), from the one table of dodge/core/exit_status.hpp.
-inline constexpr int kExitOk = exit_status::kOk;
-inline constexpr int kExitError = exit_status::kFailed;                // bad mission, policy, profile; DDS set-up failed
-inline constexpr int kExitUsage = exit_status::kUsage;                 // bad command line
-inline constexpr int kExitStartTimeout = exit_status::kStartTimeout;   // not every robot of the mission was heard in time
-inline constexpr int kExitDeclaredDead = exit_status::kDeclaredDead;   // the fleet declared this robot dead
-inline constexpr int kExitInternal = exit_status::kInternal;           // an unexpected exception: a bug
-inline constexpr int kExitSignalBase = exit_status::kSignalBase;       // + the signal that stopped it before it finished
+// Exit statuses: dodge/core/exit_status.hpp (also in --help).
 
 struct AgentOptions {
   std::filesystem::path mission;
@@ -41,7 +34,7 @@ extern const char* const kAgentUsage;
 std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& args);
 
 // Runs the robot until the fleet has settled, the start-up timeout passes, or `stop_signal`
-// becomes non-zero (then it announces that it leaves and returns kExitSignalBase + signal).
+// becomes non-zero (then it announces that it leaves and returns exit_status::kSignalBase + signal).
 // Log lines go to `log`. Throws dodge::Error for bad input (caught by main).
 int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, std::ostream& log);
 

@@ -22,12 +22,11 @@ class PlanRecorder {
   // recorded.
   bool recordIfPlanned(const Protocol& protocol, FleetLedger& ledger);
   // Some epoch's plan is recorded.
-  bool recordedAny() const { return recorded_any_; }
+  bool recordedAny() const { return next_epoch_ > 0; }
 
  private:
   const config::Mission* mission_;
-  std::uint32_t next_epoch_ = 0;  // epochs below it are recorded (once recorded_any_)
-  bool recorded_any_ = false;
+  std::uint32_t next_epoch_ = 0;  // epochs below it are recorded
 };
 
 }  // namespace dodge::agent

@@ -15,11 +15,8 @@
 
 namespace dodge::monitor {
 
-// From the one table of dodge/core/exit_status.hpp.
-inline constexpr int kExitComplete = exit_status::kOk;
-inline constexpr int kExitIncomplete = exit_status::kFailed;  // bad input, a timeout, or the fleet fell silent before coverage was complete
-inline constexpr int kExitUsage = exit_status::kUsage;
-inline constexpr int kExitInternal = exit_status::kInternal;  // an unexpected exception: a bug
+// Exit statuses: dodge/core/exit_status.hpp (0 complete; 1 bad input, a timeout, or the fleet
+// fell silent before coverage was complete; 2 usage; 70 internal).
 
 enum class ViewMode { automatic, tty, plain, none };
 

@@ -69,8 +69,9 @@ class PlannerRegistry {
   const std::vector<PlannerInfo>& planners() const { return planners_; }
   std::vector<std::string> names() const;
   const PlannerInfo* find(std::string_view name) const;
-  // Throws dodge::UsageError "planner: expected one of voronoi, darp, ..., found 'x'".
-  const PlannerInfo& at(std::string_view name) const;
+  // Throws dodge::UsageError "FIELD: expected one of voronoi, darp, ..., found 'x'", with
+  // `field` where the name came from (a front end names its option).
+  const PlannerInfo& at(std::string_view name, std::string_view field = "planner") const;
   std::unique_ptr<Planner> make(std::string_view name, const OptionValues& values = {}) const;
 
   // Every option any planner declares, first declaration of each name, in registration order.
