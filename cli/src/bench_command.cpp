@@ -184,6 +184,7 @@ void setPlannerEntries(bench::SuiteSpec& spec, const Args& args) {
     for (const std::string& item : splitList(*list)) spec.entries.push_back({item, planners::registry().at(item, "--planners").name, {}});
   }
   for (bench::Entry& e : spec.entries) e.options = plannerOptionValues(args, planners::registry().at(e.planner, "--planners"), kOwnOptions);
+  spec.entries = bench::withStages(spec.entries);
 }
 
 // The experiment `name` as the command line changes it.
@@ -224,7 +225,9 @@ void writeFiles(const std::filesystem::path& dir, const bench::SuiteResult& resu
     if (curves.size() == spec.entries.size()) io::writeTextFile(dir / "learning-curves.svg", bench::learningCurvesSvg(curves));
   }
   for (const bench::Example& ex : result.examples) {
-    writeExample(result, ex, dir / ("example-" + spec.entries[static_cast<std::size_t>(ex.entry)].label + ".svg"));
+    std::string file = spec.entries[static_cast<std::size_t>(ex.entry)].label;
+    std::replace(file.begin(), file.end(), ':', '-');  // dodge:chosen -> example-dodge-chosen.svg
+    writeExample(result, ex, dir / ("example-" + file + ".svg"));
   }
 }
 

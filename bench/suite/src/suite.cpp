@@ -19,6 +19,7 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/plan/balance.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/episode.hpp"
 #include "dodge/planners/registry.hpp"
@@ -57,6 +58,23 @@ void checkSpec(const SuiteSpec& spec) {
   if (spec.entries.empty()) throw UsageError("bench: no planners to compare");
   if (spec.robots.empty()) throw UsageError("bench: no team sizes");
   if (spec.threads <= 0) throw UsageError("bench: threads: expected at least 1, found " + std::to_string(spec.threads));
+  for (const Entry& e : spec.entries) {
+    if (e.source >= static_cast<int>(spec.entries.size()) || (e.source >= 0 && spec.entries[static_cast<std::size_t>(e.source)].source >= 0)) {
+      throw UsageError("bench: entry '" + e.label + "': its source is not a planned entry");
+    }
+  }
+}
+
+// Where the result of (team size index, entry, run) goes in SuiteResult::runs.
+std::size_t slot(const SuiteSpec& spec, std::size_t team, int entry, int run) {
+  return (team * spec.entries.size() + static_cast<std::size_t>(entry)) * static_cast<std::size_t>(spec.runs) +
+         static_cast<std::size_t>(run);
+}
+
+// RunResult::balance_moves of `partition`: what the post-passes' balance moves on a copy.
+int balanceMoves(const map::Terrain& terrain, const plan::Partition& partition) {
+  plan::Partition copy = partition;
+  return plan::runPostPass(terrain.grid, terrain.starts, copy, plan::PostPass{true, true}).moved;
 }
 
 // Team size outermost, then entry, then run: the order of SuiteResult::runs.
@@ -64,6 +82,7 @@ std::vector<Job> listJobs(const SuiteSpec& spec) {
   std::vector<Job> jobs;
   for (std::size_t t = 0; t < spec.robots.size(); ++t) {
     for (int e = 0; e < static_cast<int>(spec.entries.size()); ++e) {
+      if (spec.entries[static_cast<std::size_t>(e)].source >= 0) continue;  // filled by its source's jobs
       for (int r = 0; r < spec.runs; ++r) jobs.push_back({t, e, r});
     }
   }
@@ -110,8 +129,11 @@ class SuiteRun {
  private:
   // A worker: takes the next job until none is left or one failed.
   void work();
-  // Plans one job into `out`; returns the partition for the examples.
-  plan::Partition runJob(const Job& job, WorkerCache& cache, RunResult& out) const;
+  // Plans one job into its entry's slot and its stages' slots; keeps the examples.
+  void runJob(const Job& job, WorkerCache& cache);
+  // One row's result from a finished partition.
+  void record(const Job& job, int entry, const map::Terrain& terrain, const plan::Partition& partition, double seconds,
+              std::optional<double> team_reward);
 
   const SuiteSpec& spec_;
   const Progress& progress_;
@@ -131,7 +153,7 @@ SuiteRun::SuiteRun(const SuiteSpec& spec, const Progress& progress)
       progress_(progress),
       jobs_(listJobs(spec)),
       order_(scheduleOrder(spec, jobs_)),
-      result_{spec, std::vector<RunResult>(jobs_.size()), {}},
+      result_{spec, std::vector<RunResult>(spec.robots.size() * spec.entries.size() * static_cast<std::size_t>(spec.runs)), {}},
       example_of_(spec.entries.size()) {}
 
 SuiteResult SuiteRun::run() {
@@ -151,10 +173,8 @@ void SuiteRun::work() {
   WorkerCache cache;
   try {
     for (std::size_t i = next_++; i < jobs_.size() && !failed_; i = next_++) {
-      const Job& job = jobs_[order_[i]];
-      plan::Partition partition = runJob(job, cache, result_.runs[order_[i]]);
+      runJob(jobs_[order_[i]], cache);
       const std::lock_guard lock(mutex_);
-      if (job.team == 0 && job.run == 0) example_of_[static_cast<std::size_t>(job.entry)] = std::move(partition);
       ++finished_;
       if (progress_) progress_(finished_, static_cast<int>(jobs_.size()));
     }
@@ -165,7 +185,7 @@ void SuiteRun::work() {
   }
 }
 
-plan::Partition SuiteRun::runJob(const Job& job, WorkerCache& cache, RunResult& out) const {
+void SuiteRun::runJob(const Job& job, WorkerCache& cache) {
   const Entry& entry = spec_.entries[static_cast<std::size_t>(job.entry)];
   auto& planner = cache.planners[job.entry];
   if (!planner) planner = planners::registry().make(entry.planner, entry.options);
@@ -174,21 +194,43 @@ plan::Partition SuiteRun::runJob(const Job& job, WorkerCache& cache, RunResult& 
   const map::Terrain terrain = map::generateTerrain({spec_.rows, spec_.cols, seed, robots});
   const plan::Problem problem{&terrain.grid, terrain.starts, seed};
   const auto t0 = std::chrono::steady_clock::now();
-  plan::Partition partition = planner->plan(problem);
-  const auto t1 = std::chrono::steady_clock::now();
-  out.entry = job.entry;
-  out.robots = robots;
-  out.seed = seed;
-  out.metrics = plan::computeMetrics(terrain.grid, partition);
-  out.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
+  const plan::Partition partition = planner->plan(problem);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::optional<double> team_reward;
   if (spec_.team_reward && entry.planner == "dodge") {
     auto it = cache.policies.find(job.entry);
     if (it == cache.policies.end()) {
       it = cache.policies.emplace(job.entry, policy::loadPolicy(policyPath(entry))).first;
     }
-    out.team_reward = teamReward(terrain, robots, it->second);
+    team_reward = teamReward(terrain, robots, it->second);
   }
-  return partition;
+  record(job, job.entry, terrain, partition, seconds, team_reward);
+  for (int e = 0; e < static_cast<int>(spec_.entries.size()); ++e) {
+    const Entry& stage = spec_.entries[static_cast<std::size_t>(e)];
+    if (stage.source != job.entry) continue;
+    plan::Partition passed = partition;
+    const auto s0 = std::chrono::steady_clock::now();
+    plan::runPostPass(terrain.grid, terrain.starts, passed, stage.pass);
+    const double pass_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    record(job, e, terrain, passed, seconds + pass_seconds, team_reward);
+  }
+}
+
+void SuiteRun::record(const Job& job, int entry, const map::Terrain& terrain, const plan::Partition& partition,
+                      double seconds, std::optional<double> team_reward) {
+  // Each slot belongs to one job, so workers write their own slots without a lock.
+  RunResult& out = result_.runs[slot(spec_, job.team, entry, job.run)];
+  out.entry = entry;
+  out.robots = spec_.robots[job.team];
+  out.seed = spec_.first_seed + static_cast<std::uint64_t>(job.run);
+  out.metrics = plan::computeMetrics(terrain.grid, partition);
+  out.metrics.plan_seconds = seconds;
+  out.team_reward = team_reward;
+  out.balance_moves = balanceMoves(terrain, partition);
+  if (job.team == 0 && job.run == 0) {
+    const std::lock_guard lock(mutex_);
+    example_of_[static_cast<std::size_t>(entry)] = partition;
+  }
 }
 
 // The paragraph under the title: the experiment, how to replay a run, the columns' meaning.
@@ -200,11 +242,19 @@ void writeIntro(std::ostream& md, const SuiteSpec& spec) {
      << " (run `dodge plan --terrain " << spec.rows << "x" << spec.cols << ":SEED --robots M --planner P --seed SEED` to replay one). "
      << "Path lengths in mini-cells; ratio = max / ideal max; overlap rate = overlap / coverable cells; plan time in seconds "
      << "(median, 10th-90th percentile) with " << spec.threads << " worker thread" << (spec.threads == 1 ? "" : "s") << ".";
-  // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
-  const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
-  if (dodge != spec.entries.end()) {
-    md << (dodge->options.has("keep-overlap") ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
-       << (!dodge->options.has("no-balance") ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
+  const bool staged = std::any_of(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.source >= 0; });
+  if (staged) {
+    md << " From one play of the policy per terrain: DODGE:chosen is the policy's own subareas, neither trimmed nor balanced;"
+          " DODGE:trimmed after the overlap trim (plan::trimOverlaps); DODGE after the post-passes its options name, what"
+          " `dodge plan` gives. Balance moves: the cells the balance pass (plan::balanceSubareas, after the trim) moves on a"
+          " row's subareas, as a share of the coverable cells.";
+  } else {
+    // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
+    const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
+    if (dodge != spec.entries.end()) {
+      md << (dodge->options.has("keep-overlap") ? " DODGE cells claimed twice kept in every holder;" : " DODGE cells claimed twice trimmed (plan::trimOverlaps);")
+         << (!dodge->options.has("no-balance") ? " subareas balanced (plan::balanceSubareas)." : " subareas as large as the policy made them.");
+    }
   }
   md << "\n\n";
 }
@@ -215,8 +265,8 @@ void writeTableHead(std::ostream& md, const SuiteSpec& spec) {
        << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   } else {
     md << "| planner | robots | runs | ideal max | max | min | ratio mean | ratio worst | overlap rate mean | overlap rate worst | "
-          "full coverage | plan s median | plan s p10-p90 |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+          "balance moves | full coverage | plan s median | plan s p10-p90 |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   }
 }
 
@@ -245,7 +295,8 @@ void writeSummaryRows(std::ostream& md, const SuiteSpec& spec, const std::vector
       md << "| " << e.label << " | " << s.robots << " | " << s.runs << " | " << format("%.1f", s.ideal_max) << " | "
          << format("%.1f", s.max) << " | " << format("%.1f", s.min) << " | " << format("%.4f", s.ratio_mean) << " | "
          << format("%.4f", s.ratio_worst) << " | " << format("%.3f%%", 100 * s.overlap_mean) << " | "
-         << format("%.3f%%", 100 * s.overlap_worst) << " | " << s.full_coverage_runs << "/" << s.runs << " | "
+         << format("%.3f%%", 100 * s.overlap_worst) << " | " << format("%.2f%%", 100 * s.balance_share_mean) << " | "
+         << s.full_coverage_runs << "/" << s.runs << " | "
          << format("%.3f", s.seconds_median) << " | " << format("%.3f", s.seconds_p10) << "-" << format("%.3f", s.seconds_p90)
          << " |\n";
     }
@@ -278,6 +329,26 @@ Entry ablationVariant(std::string label, const std::filesystem::path& policy_fil
   e.options.setSwitch("keep-overlap");
   e.options.setSwitch("no-balance");
   return e;
+}
+
+std::vector<Entry> withStages(const std::vector<Entry>& entries) {
+  std::vector<Entry> out;
+  for (const Entry& e : entries) {
+    const plan::PostPass pass{!e.options.has("keep-overlap"), !e.options.has("no-balance")};
+    if (e.planner != "dodge" || e.source >= 0 || (!pass.trim && !pass.balance)) {
+      out.push_back(e);
+      continue;
+    }
+    Entry chosen = e;
+    chosen.label = e.label + ":chosen";
+    chosen.options.setSwitch("keep-overlap");
+    chosen.options.setSwitch("no-balance");
+    const int source = static_cast<int>(out.size());
+    out.push_back(std::move(chosen));
+    if (pass.trim && pass.balance) out.push_back(Entry{e.label + ":trimmed", e.planner, e.options, source, plan::PostPass{true, false}});
+    out.push_back(Entry{e.label, e.planner, e.options, source, pass});
+  }
+  return out;
 }
 
 SuiteSpec defaultSpec(const std::string& name) {
@@ -321,6 +392,7 @@ std::vector<Summary> summarize(const SuiteResult& result) {
         s.ratio_worst = std::max(s.ratio_worst, m.ratio);
         s.overlap_mean += m.overlap_rate;
         s.overlap_worst = std::max(s.overlap_worst, m.overlap_rate);
+        s.balance_share_mean += m.coverable_cells > 0 ? static_cast<double>(r.balance_moves) / m.coverable_cells : 0.0;
         s.full_coverage_runs += m.full_coverage ? 1 : 0;
         seconds.push_back(m.plan_seconds);
         if (r.team_reward) {
@@ -335,6 +407,7 @@ std::vector<Summary> summarize(const SuiteResult& result) {
       s.min /= n;
       s.ratio_mean /= n;
       s.overlap_mean /= n;
+      s.balance_share_mean /= n;
       s.seconds_median = quantile(seconds, 0.5);
       s.seconds_p10 = quantile(seconds, 0.1);
       s.seconds_p90 = quantile(seconds, 0.9);
@@ -379,14 +452,14 @@ std::string markdownReport(const SuiteResult& result, const std::vector<Summary>
 std::string runsCsv(const SuiteResult& result) {
   std::ostringstream csv;
   csv << "planner,rows,cols,robots,seed,ideal_max,max,min,ratio,overlap_cells,overlap_rate,uncovered_cells,full_coverage,plan_seconds,"
-         "team_reward\n";
+         "team_reward,balance_moves\n";
   for (const RunResult& r : result.runs) {
     const plan::Metrics& m = r.metrics;
     csv << result.spec.entries[static_cast<std::size_t>(r.entry)].label << ',' << result.spec.rows << ',' << result.spec.cols << ','
         << r.robots << ',' << r.seed << ',' << format("%.2f", m.ideal_max) << ',' << m.max << ',' << m.min << ','
         << format("%.6f", m.ratio) << ',' << m.overlap_cells << ',' << format("%.6f", m.overlap_rate) << ',' << m.uncovered_cells
         << ',' << (m.full_coverage ? 1 : 0) << ',' << format("%.4f", m.plan_seconds) << ','
-        << (r.team_reward ? format("%.4f", *r.team_reward) : "") << '\n';
+        << (r.team_reward ? format("%.4f", *r.team_reward) : "") << ',' << r.balance_moves << '\n';
   }
   return csv.str();
 }
@@ -394,14 +467,14 @@ std::string runsCsv(const SuiteResult& result) {
 std::string summaryCsv(const SuiteResult& result, const std::vector<Summary>& summary) {
   std::ostringstream csv;
   csv << "planner,robots,runs,ideal_max,max,min,ratio_mean,ratio_worst,overlap_rate_mean,overlap_rate_worst,full_coverage_runs,"
-         "plan_seconds_median,plan_seconds_p10,plan_seconds_p90,team_reward_mean\n";
+         "plan_seconds_median,plan_seconds_p10,plan_seconds_p90,team_reward_mean,balance_share_mean\n";
   for (const Summary& s : summary) {
     csv << result.spec.entries[static_cast<std::size_t>(s.entry)].label << ',' << s.robots << ',' << s.runs << ','
         << format("%.2f", s.ideal_max) << ',' << format("%.2f", s.max) << ',' << format("%.2f", s.min) << ','
         << format("%.6f", s.ratio_mean) << ',' << format("%.6f", s.ratio_worst) << ',' << format("%.6f", s.overlap_mean) << ','
         << format("%.6f", s.overlap_worst) << ',' << s.full_coverage_runs << ',' << format("%.4f", s.seconds_median) << ','
         << format("%.4f", s.seconds_p10) << ',' << format("%.4f", s.seconds_p90) << ','
-        << (s.team_reward_mean ? format("%.4f", *s.team_reward_mean) : "") << '\n';
+        << (s.team_reward_mean ? format("%.4f", *s.team_reward_mean) : "") << ',' << format("%.6f", s.balance_share_mean) << '\n';
   }
   return csv.str();
 }

@@ -213,14 +213,60 @@ TEST(Cli, BenchWritesTheReportTablesAndCharts) {
   EXPECT_NE(r.out.find("| mfc | 3 | 2 |"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("12/12 runs 100%"), std::string::npos) << r.err;  // the progress line
   for (const char* file : {"report.md", "runs.csv", "summary.csv", "ratio.svg", "overlap.svg", "plan-time.svg", "example-voronoi.svg",
-                           "example-mfc.svg", "example-dodge.svg"}) {
+                           "example-mfc.svg", "example-dodge-chosen.svg", "example-dodge-trimmed.svg", "example-dodge.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / file)) << file;
   }
   const std::string runs = slurp((dir.path() / "runs.csv").string());
-  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 1 + 3 * 2 * 2) << runs;
+  // voronoi, mfc, and dodge's three stages (chosen, trimmed, trimmed and balanced).
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 1 + 5 * 2 * 2) << runs;
+  EXPECT_NE(r.out.find("| dodge:chosen | 3 | 2 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| dodge:trimmed | 3 | 2 |"), std::string::npos) << r.out;
   EXPECT_EQ(slurp((dir.path() / "report.md").string()) + "\nwrote " + (dir.path() / "report.md").string() +
                 ", runs.csv, summary.csv and charts\n",
             r.out);
+}
+
+// Runs.csv rows of `label` without the plan time (which differs between runs), keyed by robots
+// and seed.
+std::vector<std::string> rowsOf(const std::string& csv, const std::string& label) {
+  std::vector<std::string> out;
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(label + ",", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    cells.erase(cells.begin());      // the label
+    cells.erase(cells.begin() + 12);  // plan_seconds
+    std::string joined;
+    for (const auto& c : cells) joined += c + ",";
+    out.push_back(joined);
+  }
+  return out;
+}
+
+// The stages are the plans `dodge plan` gives with the matching switches, from one play.
+TEST(Cli, BenchDodgeStagesMatchThePlansWithThoseSwitches) {
+  const TempDir dir;
+  const auto bench = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> argv{"bench", "extension", "--runs", "2", "--size", "8x8", "--robots", "3,4", "--planners", "dodge",
+                                  "--threads", "2", "--out", dir.file(name)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    const Result r = dodge(argv);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return slurp(dir.file(name) + "/runs.csv");
+  };
+  const std::string staged = bench("staged", {});
+  const std::string chosen = bench("chosen", {"--keep-overlap", "--no-balance"});
+  const std::string trimmed = bench("trimmed", {"--no-balance"});
+  ASSERT_EQ(rowsOf(staged, "dodge:chosen").size(), 4U);
+  EXPECT_EQ(rowsOf(staged, "dodge:chosen"), rowsOf(chosen, "dodge"));
+  EXPECT_EQ(rowsOf(staged, "dodge:trimmed"), rowsOf(trimmed, "dodge"));
+  EXPECT_EQ(rowsOf(trimmed, "dodge:chosen"), rowsOf(chosen, "dodge"));
+  // Balanced rows need no more balancing.
+  for (const std::string& row : rowsOf(staged, "dodge")) EXPECT_EQ(row.substr(row.rfind(',', row.size() - 2) + 1), "0,") << row;
 }
 
 TEST(Cli, BenchErrorsNameTheOption) {

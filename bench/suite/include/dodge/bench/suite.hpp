@@ -20,6 +20,7 @@
 
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
+#include "dodge/plan/post_pass.hpp"
 #include "dodge/plan/registry.hpp"
 
 namespace dodge::bench {
@@ -29,7 +30,17 @@ struct Entry {
   std::string label;           // name in tables and charts
   std::string planner;         // a planners::registry() name
   plan::OptionValues options;  // what the planner reads (dodge: policy, keep-overlap, no-balance)
+  // A stage of another entry's plan: not planned itself, its rows are entry `source`'s subareas
+  // after `pass` (plan::runPostPass). -1: planned.
+  int source = -1;
+  plan::PostPass pass{};
 };
+
+// Each dodge entry whose post-passes are on becomes its stages, all from one play of the policy:
+// LABEL:chosen (the policy's subareas, neither trimmed nor balanced), LABEL:trimmed (only when
+// both passes are on) and LABEL itself, what `dodge plan` with the same options gives. So the
+// policy's own numbers always stand beside the post-passed ones.
+std::vector<Entry> withStages(const std::vector<Entry>& entries);
 
 // An ablation column: the dodge policy in `policy_file`, compared as trained (neither trimmed nor
 // balanced).
@@ -58,6 +69,9 @@ struct RunResult {
   std::uint64_t seed = 0;
   plan::Metrics metrics;                 // plan_seconds measured around plan()
   std::optional<double> team_reward;     // R_m of eq. (4) at the training horizon, greedy (ablation)
+  // Cells the balance pass moves when the post-passes (trim, then balance) run on this row's
+  // subareas: how far from balanced they are. Divided by metrics.coverable_cells in summaries.
+  int balance_moves = 0;
 };
 
 struct Example {
@@ -88,6 +102,7 @@ struct Summary {
   double ideal_max = 0, max = 0, min = 0;  // means
   double ratio_mean = 0, ratio_worst = 0;
   double overlap_mean = 0, overlap_worst = 0;  // overlap rate, as fractions
+  double balance_share_mean = 0;               // RunResult::balance_moves / coverable cells
   int full_coverage_runs = 0;
   double seconds_median = 0, seconds_p10 = 0, seconds_p90 = 0;
   std::optional<double> team_reward_mean;
