@@ -39,7 +39,7 @@ void BM_Decision(benchmark::State& state) {
     env.step(c.empty() ? env.lazyNode() : c.front());
   }
   dodge::policy::Observation<float> obs;
-  dodge::policy::observe(env, env.currentRobot(), s.config.use_hg, obs);
+  dodge::policy::observe(env, env.currentRobot(), s.config, obs);
   dodge::policy::PolicyNet<float> net(s.config);
   net.setThreads(static_cast<int>(state.range(3)));
   dodge::policy::PolicyParams<float> grad;

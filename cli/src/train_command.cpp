@@ -41,6 +41,9 @@ constexpr const char* kTrainHelp =
     "  --map-sizes A,B       square training map sizes in cells (default 9,10)\n"
     "  --no-apf              ablation: no artificial potential field feature\n"
     "  --no-hg               ablation: no heuristic guidance\n"
+    "  --gamma X             gamma of heuristic guidance, eq. (10) (default 0.2)\n"
+    "  --guide-held          heuristic guidance also on candidates another robot holds (as the\n"
+    "                        paper and policy format 1; default: those keep their own score)\n"
     "  --export FILE         also copy the final policy to FILE\n"
     "  --help                this text\n";
 
@@ -69,8 +72,8 @@ std::vector<int> sizes(const std::string& text) {
 int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
-                   "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export"},
-                  {"--help", "--no-curriculum", "--mix-sizes", "--no-apf", "--no-hg"});
+                   "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma"},
+                  {"--help", "--no-curriculum", "--mix-sizes", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
     return 0;
@@ -93,6 +96,8 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");
+  o.policy.gamma = args.number("--gamma", 0, 1, o.policy.gamma);
+  o.policy.guide_held = args.has("--guide-held");
 
   train::Trainer trainer(o);
   const long long start_episodes = trainer.episodes();

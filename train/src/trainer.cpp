@@ -103,7 +103,10 @@ void Trainer::State::saveCheckpoint() const {
               {"adam_step", adam_step},   {"robots", robots},
               {"baseline_bits", bits(baselines[static_cast<std::size_t>(robots)])},
               {"baseline_valid", baseline_valid[static_cast<std::size_t>(robots)]},
-              {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start}};
+              {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
+              // Like the learning rate, gamma and the guidance rule may change when a run resumes;
+              // recorded so that a checkpoint says what it was last trained with.
+              {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}};
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
     f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);

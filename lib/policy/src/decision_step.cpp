@@ -6,20 +6,27 @@
 namespace dodge::policy {
 
 template <typename T>
-int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decoding, Rng* rng) {
-  const int last = force_expand ? lazy_action - 1 : lazy_action;
+int pickAction(VectorIn<T> p, std::span<const std::uint8_t> allowed, Decoding decoding, Rng* rng) {
+  const auto n = static_cast<int>(p.size());
+  const auto ok = [&](int a) { return allowed.empty() || allowed[static_cast<std::size_t>(a)] != 0; };
   if (decoding == Decoding::kGreedy) {
-    int action = 0;
-    for (int a = 1; a <= last; ++a) {
-      if (p(a) > p(action)) action = a;
+    int action = -1;
+    for (int a = 0; a < n; ++a) {
+      if (ok(a) && (action < 0 || p(a) > p(action))) action = a;
     }
     return action;
   }
   T total = 0;
-  for (int a = 0; a <= last; ++a) total += p(a);
+  int last = -1;
+  for (int a = 0; a < n; ++a) {
+    if (!ok(a)) continue;
+    total += p(a);
+    last = a;
+  }
   const T u = static_cast<T>(rng->unit()) * total;
   T acc = 0;
-  for (int a = 0; a <= last; ++a) {
+  for (int a = 0; a < n; ++a) {
+    if (!ok(a)) continue;
     acc += p(a);
     if (u < acc) return a;
   }
@@ -28,7 +35,7 @@ int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decod
 
 template <typename T>
 DecisionStep<T>::DecisionStep(const PolicyConfig& config)
-    : use_hg_(config.use_hg), net_(config), node_features_(static_cast<std::size_t>(config.featureDim())) {}
+    : config_(config), net_(config), node_features_(static_cast<std::size_t>(config.featureDim())) {}
 
 template <typename T>
 void DecisionStep<T>::feed(const PolicyParams<T>& params, const CoverageEnv& env, int robot, int node,
@@ -44,7 +51,7 @@ void DecisionStep<T>::feed(const PolicyParams<T>& params, const CoverageEnv& env
 template <typename T>
 void DecisionStep<T>::evaluate(const PolicyParams<T>& params, const CoverageEnv& env, int robot,
                                RowVectorIn<T> query, Observation<T>& obs) {
-  observe(env, robot, use_hg_, obs);
+  observe(env, robot, config_, obs);
   net_.forward(params, obs, query);
 }
 
@@ -53,7 +60,16 @@ int DecisionStep<T>::decide(const PolicyParams<T>& params, const CoverageEnv& en
                             const ForcedExpansion& rule, Decoding decoding, Rng* rng, Observation<T>& obs) {
   evaluate(params, env, robot, query, obs);
   const int lazy = obs.lazyAction();
-  return pickAction<T>(net_.probs(), lazy, rule.active(env.robots(), lazy), decoding, rng);
+  int free_candidates = 0;
+  for (const int cell : obs.candidates) free_candidates += env.holders(cell) == 0 ? 1 : 0;
+  const auto mode = rule.mode(env.robots(), lazy, free_candidates);
+  if (mode == ForcedExpansion::Mode::kNone) return pickAction<T>(net_.probs(), {}, decoding, rng);
+  allowed_.assign(static_cast<std::size_t>(obs.actions()), 0);
+  for (int a = 0; a < lazy; ++a) {
+    const bool free = env.holders(obs.candidates[static_cast<std::size_t>(a)]) == 0;
+    allowed_[static_cast<std::size_t>(a)] = mode == ForcedExpansion::Mode::kAnyCandidate || free ? 1 : 0;
+  }
+  return pickAction<T>(net_.probs(), allowed_, decoding, rng);
 }
 
 template <typename T>
@@ -78,8 +94,8 @@ T DecisionStep<T>::logProbLoss(const PolicyParams<T>& params, const Observation<
   return -coef * std::log(net_.probs()(action));
 }
 
-template int pickAction<float>(VectorIn<float>, int, bool, Decoding, Rng*);
-template int pickAction<double>(VectorIn<double>, int, bool, Decoding, Rng*);
+template int pickAction<float>(VectorIn<float>, std::span<const std::uint8_t>, Decoding, Rng*);
+template int pickAction<double>(VectorIn<double>, std::span<const std::uint8_t>, Decoding, Rng*);
 template class DecisionStep<float>;
 template class DecisionStep<double>;
 

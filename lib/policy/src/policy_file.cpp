@@ -132,7 +132,9 @@ TensorFile encodePolicy(const PolicyConfig& config, const PolicyParams<float>& p
                  {"use_apf", config.use_apf ? 1 : 0},
                  {"use_hg", config.use_hg ? 1 : 0},
                  {"gamma_bits", doubleBits(config.gamma)},
-                 {"lookahead", config.lookahead}};
+                 {"lookahead", config.lookahead},
+                 {"format", kPolicyFormat},
+                 {"guide_held", config.guide_held ? 1 : 0}};
   file.tensors = paramsToTensors(params, "");
   const Replay r = replay(config, params, nullptr);
   const int decisions = static_cast<int>(r.actions.size());
@@ -161,6 +163,9 @@ LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
   c.gamma = bitsDouble(field(file, "gamma_bits", source));
   if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) throw InputError(source + ": field 'gamma': expected a value in [0, 1], found " + std::to_string(c.gamma));
   c.lookahead = intField(file, "lookahead", source, 0, 64);
+  // Format 1 files carry no format field: they guided every candidate.
+  const int format = file.fields.contains("format") ? intField(file, "format", source, 1, kPolicyFormat) : 1;
+  c.guide_held = format >= 2 ? intField(file, "guide_held", source, 0, 1) == 1 : true;
   out.params.resize(c);
   tensorsToParams(file, "", source, out.params);
   std::size_t expected = 0;

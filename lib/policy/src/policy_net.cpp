@@ -107,7 +107,7 @@ void PolicyParams<T>::initialize(const PolicyConfig& config, Rng& rng) {
 }
 
 template <typename T>
-void observe(const CoverageEnv& env, int robot, bool use_hg, Observation<T>& obs) {
+void observe(const CoverageEnv& env, int robot, const PolicyConfig& config, Observation<T>& obs) {
   const int n = env.nodes();
   const int f = env.featureDim();
   if (obs.features.rows() != n || obs.features.cols() != f) obs.features.resize(n, f);
@@ -126,7 +126,8 @@ void observe(const CoverageEnv& env, int robot, bool use_hg, Observation<T>& obs
   static thread_local std::vector<int> reach;
   for (int cell : obs.candidates) {
     obs.potential_begin.push_back(static_cast<int>(obs.potential.size()));
-    if (use_hg) {
+    // No potential nodes: the candidate keeps its own score (forward() below).
+    if (config.use_hg && (config.guide_held || env.holders(cell) == 0)) {
       env.potentialNodes(robot, cell, reach);
       obs.potential.insert(obs.potential.end(), reach.begin(), reach.end());
     }
@@ -308,7 +309,7 @@ template struct PolicyParams<float>;
 template struct PolicyParams<double>;
 template class PolicyNet<float>;
 template class PolicyNet<double>;
-template void observe<float>(const CoverageEnv&, int, bool, Observation<float>&);
-template void observe<double>(const CoverageEnv&, int, bool, Observation<double>&);
+template void observe<float>(const CoverageEnv&, int, const PolicyConfig&, Observation<float>&);
+template void observe<double>(const CoverageEnv&, int, const PolicyConfig&, Observation<double>&);
 
 }  // namespace dodge::policy

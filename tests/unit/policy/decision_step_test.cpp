@@ -16,19 +16,40 @@ PolicyConfig tinyConfig() {
   return c;
 }
 
-TEST(ForcedExpansion, ActiveAfterOneLazyChoicePerRobotWhileCandidatesRemain) {
+TEST(ForcedExpansion, ActiveAfterOneLazyChoicePerRobotForRobotsWithAFreeCandidate) {
+  using Mode = ForcedExpansion::Mode;
   ForcedExpansion rule;
   rule.record(true);
   rule.record(true);
-  EXPECT_FALSE(rule.active(3, 2));
+  EXPECT_EQ(rule.mode(3, 2, 1), Mode::kNone);
   rule.record(true);
-  EXPECT_TRUE(rule.active(3, 2));
-  EXPECT_FALSE(rule.active(3, 0));  // nothing to expand into
+  EXPECT_EQ(rule.mode(3, 2, 1), Mode::kFreeCandidates);
+  EXPECT_EQ(rule.mode(3, 0, 0), Mode::kNone);  // nothing to expand into
+  EXPECT_EQ(rule.mode(3, 2, 0), Mode::kNone);  // every candidate held: this robot chooses freely
+  rule.record(true);
+  rule.record(true);
+  rule.record(true);
+  EXPECT_EQ(rule.mode(3, 2, 0), Mode::kAnyCandidate);  // a second round without an expansion
+  EXPECT_EQ(rule.mode(3, 2, 1), Mode::kFreeCandidates);
   rule.record(false);
-  EXPECT_FALSE(rule.active(3, 2));
+  EXPECT_EQ(rule.mode(3, 2, 1), Mode::kNone);
   ForcedExpansion off(false);
-  for (int k = 0; k < 5; ++k) off.record(true);
-  EXPECT_FALSE(off.active(3, 2));
+  for (int k = 0; k < 10; ++k) off.record(true);
+  EXPECT_EQ(off.mode(3, 2, 1), Mode::kNone);
+}
+
+TEST(PickAction, ChoosesAmongTheAllowedActionsOnly) {
+  Vector<float> p(4);
+  p << 0.1F, 0.5F, 0.15F, 0.25F;
+  EXPECT_EQ(pickAction<float>(p, {}, Decoding::kGreedy, nullptr), 1);
+  const std::vector<std::uint8_t> allowed{1, 0, 1, 0};
+  EXPECT_EQ(pickAction<float>(p, allowed, Decoding::kGreedy, nullptr), 2);
+  Rng rng(5);
+  int seen[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 400; ++k) ++seen[pickAction<float>(p, allowed, Decoding::kSample, &rng)];
+  EXPECT_EQ(seen[1] + seen[3], 0);
+  EXPECT_GT(seen[0], 0);
+  EXPECT_GT(seen[2], seen[0]);  // 0.15 against 0.1
 }
 
 // The network's probabilities are the masked-softmax layer's over its logits, bit for bit, and a
@@ -70,11 +91,12 @@ TEST(DecisionStep, ProbabilitiesAndGradientComeFromTheSoftmaxLayers) {
   EXPECT_EQ(grad.embed_w, expected.embed_w);
 }
 
-// With the rule active the lazy node is never chosen, however likely.
-TEST(DecisionStep, ForcedExpansionMasksTheLazyNode) {
+// With the rule active the lazy node and the held candidates are never chosen, however likely.
+TEST(DecisionStep, ForcedExpansionMasksTheLazyNodeAndHeldCandidates) {
   const PolicyConfig config = tinyConfig();
   const map::CellGrid grid = map::parseTextMap("....\n....\n", "g").grid;
-  CoverageEnv env(grid, {0, 7}, {0, 1}, config.envConfig(false));
+  // Robot 0 starts at cell 1, robot 1 at cell 0: robot 0's candidates are 0 (held), 2 and 5.
+  CoverageEnv env(grid, {1, 0}, {0, 1}, config.envConfig(false));
   Rng init(2);
   PolicyParams<float> params;
   params.initialize(config, init);
@@ -87,7 +109,42 @@ TEST(DecisionStep, ForcedExpansionMasksTheLazyNode) {
   Rng rng(3);
   for (int k = 0; k < 50; ++k) {
     const int action = step.decide(params, env, 0, query, rule, Decoding::kSample, &rng, obs);
+    ASSERT_EQ(obs.candidates, (std::vector<int>{0, 2, 5}));
     EXPECT_LT(action, obs.lazyAction());
+    EXPECT_NE(obs.node(action, env.lazyNode()), 0);
+  }
+}
+
+// Format 2 (guide_held off) scores a candidate another robot holds by its own attention alone:
+// no potential nodes, so its logit is a' (eq. 9); format 1 guides it as every other candidate.
+TEST(DecisionStep, HeldCandidatesKeepTheirOwnScoreUnlessGuideHeld) {
+  PolicyConfig config = tinyConfig();
+  const map::CellGrid grid = map::parseTextMap("....\n....\n", "g").grid;
+  CoverageEnv env(grid, {1, 0}, {0, 1}, config.envConfig(false));  // robot 0's candidate 0 is held
+  Rng init(2);
+  PolicyParams<double> params;
+  params.initialize(config, init);
+  const RowVector<double> query = RowVector<double>::Zero(config.d);
+  for (const bool guide_held : {false, true}) {
+    config.guide_held = guide_held;
+    DecisionStep<double> step(config);
+    Observation<double> obs;
+    step.evaluate(params, env, 0, query, obs);
+    ASSERT_EQ(obs.candidates, (std::vector<int>{0, 2, 5}));
+    const int held_potential = obs.potential_begin[1] - obs.potential_begin[0];
+    EXPECT_EQ(held_potential == 0, !guide_held);
+    EXPECT_GT(obs.potential_begin[2] - obs.potential_begin[1], 0);  // a free candidate is guided either way
+    // Without guidance anywhere the logits are the plain a'.
+    PolicyConfig plain = config;
+    plain.use_hg = false;
+    DecisionStep<double> unguided(plain);
+    Observation<double> obs_plain;
+    unguided.evaluate(params, env, 0, query, obs_plain);
+    if (!guide_held) {
+      EXPECT_DOUBLE_EQ(step.net().logits()(0), unguided.net().logits()(0));
+    } else {
+      EXPECT_NE(step.net().logits()(0), unguided.net().logits()(0));
+    }
   }
 }
 

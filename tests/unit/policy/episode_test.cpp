@@ -165,7 +165,7 @@ TEST(PolicyNet, ThreadsGiveTheSameDecisionAndGradientBitForBit) {
     env.step(c.empty() ? env.lazyNode() : c.back());
   }
   Observation<double> obs;
-  observe(env, env.currentRobot(), config.use_hg, obs);
+  observe(env, env.currentRobot(), config, obs);
   const RowVector<double> query = RowVector<double>::Constant(config.d, 0.3);
   std::vector<std::vector<double>> probs, flat;
   for (const int threads : {1, 3}) {

@@ -46,9 +46,26 @@ TEST(PolicyFile, RoundTripKeepsConfigParametersAndBehaviour) {
   EXPECT_EQ(back.config.blocks, 2);
   EXPECT_EQ(back.config.max_robots, 20);
   EXPECT_DOUBLE_EQ(back.config.gamma, 0.2);
+  EXPECT_FALSE(back.config.guide_held);
   EXPECT_TRUE(back.params.embed_w.isApprox(p.embed_w, 0.0F));
   EXPECT_TRUE(back.params.blocks[1].w2.isApprox(p.blocks[1].w2, 0.0F));
   EXPECT_EQ(back.params.dec_v, p.dec_v);
+}
+
+// A format 1 file (no format field) guided every candidate; format 2 says which rule it has.
+TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
+  PolicyConfig c = smallConfig();
+  c.guide_held = true;
+  TensorFile f = encodePolicy(c, randomParams(c));
+  EXPECT_EQ(f.fields.at("format"), kPolicyFormat);
+  EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
+  f.fields.erase("format");
+  f.fields.erase("guide_held");
+  EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
+  f.fields["format"] = 3;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 2, found 3");
+  f.fields["format"] = 2;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'guide_held': expected it in the policy header, found nothing");
 }
 
 TEST(PolicyFile, RefusesATensorOfAnotherShape) {

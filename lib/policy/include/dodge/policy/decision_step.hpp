@@ -6,6 +6,8 @@
 // that agent's subarea-encoder cell state as the query (probabilities by eq. 11), and picks an
 // action; its backward is the REINFORCE gradient of that choice (eq. 13).
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "dodge/core/rng.hpp"
@@ -18,22 +20,35 @@ enum class Decoding { kGreedy, kSample };
 
 // The action taken from probabilities `p` over an observation's actions (candidates, then the
 // lazy node at index `lazy_action`): the most probable (ties to the lowest) or one drawn with
-// `rng`. With `force_expand` the lazy node is masked out (ForcedExpansion); it needs at least
-// one candidate.
+// `rng`, among the actions `allowed` marks (empty: every action). A non-empty mask must allow at
+// least one action.
 template <typename T>
-int pickAction(VectorIn<T> p, int lazy_action, bool force_expand, Decoding decoding, Rng* rng);
+int pickAction(VectorIn<T> p, std::span<const std::uint8_t> allowed, Decoding decoding, Rng* rng);
 
 // The deployment rule that makes planning end: after a whole round of lazy choices (as many in a
-// row as there are robots) with cells still uncovered, the next robots must expand, the lazy
-// node masked out, until one does. Training needs no such rule (its horizon ends the episode),
-// nor do the policy file's test vectors (recorded before the rule could apply): they disable it.
+// row as there are robots) with cells still uncovered, the next robot that has a candidate nobody
+// holds must expand onto one of those (the lazy node and the held candidates masked out), until
+// one does; robots whose candidates are all held choose as usual meanwhile. Some robot always has
+// such a candidate while cells are uncovered (every free cell is reachable from a start), but
+// should a second whole round pass without an expansion, any candidate is allowed again. The
+// first rule (format 1 of this project) forced the next robot in id order onto any of its
+// candidates, held or not: at 20x20 and 30x30 a tenth to a half of the policy's overlap came from
+// it (README, "The learned policy on its own"). Training needs no such rule (its horizon ends the
+// episode), nor do the policy file's test vectors (recorded before the rule could apply): they
+// disable it.
 class ForcedExpansion {
  public:
+  enum class Mode { kNone, kFreeCandidates, kAnyCandidate };
   explicit ForcedExpansion(bool enabled = true) : enabled_(enabled) {}
   // Told every applied choice, of every robot, in the order applied.
   void record(bool lazy) { lazy_streak_ = lazy ? lazy_streak_ + 1 : 0; }
-  // Whether the next decision of a team of `robots`, with `candidates` open to it, must expand.
-  bool active(int robots, int candidates) const { return enabled_ && lazy_streak_ >= robots && candidates > 0; }
+  // What the next decision of a team of `robots` must do, with `candidates` open to it of which
+  // `free_candidates` are held by nobody.
+  Mode mode(int robots, int candidates, int free_candidates) const {
+    if (!enabled_ || lazy_streak_ < robots || candidates == 0) return Mode::kNone;
+    if (free_candidates > 0) return Mode::kFreeCandidates;
+    return lazy_streak_ >= 2 * robots ? Mode::kAnyCandidate : Mode::kNone;
+  }
 
  private:
   bool enabled_;
@@ -62,8 +77,7 @@ class DecisionStep {
   // pi over obs's actions (candidates, then lazy).
   void evaluate(const PolicyParams<T>& params, const CoverageEnv& env, int robot, RowVectorIn<T> query,
                 Observation<T>& obs);
-  // evaluate(), then the action picked by `decoding` (pickAction), the lazy node masked out
-  // while `rule` is active.
+  // evaluate(), then the action picked by `decoding` (pickAction), masked as `rule` says.
   int decide(const PolicyParams<T>& params, const CoverageEnv& env, int robot, RowVectorIn<T> query,
              const ForcedExpansion& rule, Decoding decoding, Rng* rng, Observation<T>& obs);
   auto probs() const { return net_.probs(); }
@@ -78,10 +92,11 @@ class DecisionStep {
   PolicyNet<T>& net() { return net_; }
 
  private:
-  bool use_hg_;
+  PolicyConfig config_;
   PolicyNet<T> net_;
   std::vector<float> node_features_;
   Vector<T> dlogits_;
+  std::vector<std::uint8_t> allowed_;
 };
 
 }  // namespace dodge::policy

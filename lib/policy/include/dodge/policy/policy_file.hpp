@@ -14,6 +14,10 @@
 
 namespace dodge::policy {
 
+// Format 1: no format field; heuristic guidance on every candidate (PolicyConfig::guide_held).
+// Format 2 adds the fields `format` and `guide_held`.
+inline constexpr int kPolicyFormat = 2;
+
 struct LoadedPolicy {
   PolicyConfig config;
   PolicyParams<float> params;

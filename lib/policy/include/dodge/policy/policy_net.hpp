@@ -7,6 +7,8 @@
 //                 (its start first); its cell state is the decoder's query (section IV-B, IV-C)
 //   decoder       additive attention a'_j = v^T tanh(W_r r_j + W_q c)                 (eq. 9)
 //   guidance      a''_j = gamma a'_j + (1 - gamma) mean_{k in P_j} a'_k for candidates (eq. 10)
+//                 nobody holds; a candidate another robot holds keeps a'_j (guide_held = false,
+//                 policy format 2; format 1 guided every candidate, as the paper writes it)
 //   policy        softmax over the candidates and the lazy node                        (eq. 11)
 // Exact saving: the last encoder block is computed only for the rows the decoder and heuristic
 // guidance read (candidates, their potential nodes, the lazy node); keys and values still span
@@ -35,6 +37,12 @@ struct PolicyConfig {
   bool use_hg = true;    // heuristic guidance (ablation switch)
   double gamma = 0.2;    // eq. (10)
   int lookahead = 2;     // f of eq. (10)
+  // Eq. (10) also for candidates another robot holds. Off (format 2): such a candidate is scored
+  // by its own a'. Its potential nodes are the free cells beyond it, so guidance scored a cell
+  // whose claim is an overlap by cells it leads to; with the weights trained that way (format 1),
+  // turning this off took the overlap on 20 20x20 terrains from 2.4-11.0% to none and the ratio
+  // from 1.07-1.25 to 1.07-1.18 (README, "The learned policy on its own").
+  bool guide_held = false;
   // Compute the last encoder block only for the rows the decoder reads (same decisions, less
   // work); off computes it for every node, for benchmarks and the equivalence test.
   bool rows_only_last_block = true;
@@ -118,7 +126,7 @@ struct Observation {
 inline constexpr int kRowBucket = 32;
 
 template <typename T>
-void observe(const CoverageEnv& env, int robot, bool use_hg, Observation<T>& obs);
+void observe(const CoverageEnv& env, int robot, const PolicyConfig& config, Observation<T>& obs);
 
 template <typename T>
 struct LstmState {
