@@ -1,6 +1,8 @@
 #include "dodge/policy/dodge_planner.hpp"
 
+#include <exception>
 #include <numeric>
+#include <string>
 
 #include "dodge/core/error.hpp"
 
@@ -9,6 +11,8 @@ namespace dodge::policy {
 DodgePlanner::DodgePlanner(DodgeOptions options)
     : options_(std::move(options)), policy_(loadPolicy(options_.policy.empty() ? defaultPolicyPath() : options_.policy)) {
   if (options_.threads < 1) throw UsageError("threads: expected at least 1, found " + std::to_string(options_.threads));
+  if (options_.gamma) policy_.config.gamma = *options_.gamma;
+  if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
 }
 
 plan::Partition DodgePlanner::plan(const plan::Problem& problem) const {
@@ -45,6 +49,11 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        "",
        {"keep cells the policy claimed twice in every holder", "(default: each is kept in one subarea where the others stay",
         "connected without it)"}},
+      {"gamma", Kind::kText, "G", {"gamma of heuristic guidance, eq. (10), in [0, 1]", "(default: the policy file's)"}},
+      {"guide-held",
+       Kind::kText,
+       "yes|no",
+       {"heuristic guidance also on candidates another robot holds", "(default: the policy file's; format 1 files: yes)"}},
       {"no-balance",
        Kind::kSwitch,
        "",
@@ -58,6 +67,21 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
     o.post_pass.trim = !values.has("keep-overlap");
     o.post_pass.balance = !values.has("no-balance");
     o.threads = static_cast<int>(values.integer("threads").value_or(1));
+    if (const auto g = values.text("gamma")) {
+      std::size_t used = 0;
+      double v = -1;
+      try {
+        v = std::stod(*g, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != g->size() || !(v >= 0.0 && v <= 1.0)) throw UsageError("gamma: expected a number in [0, 1], found '" + *g + "'");
+      o.gamma = v;
+    }
+    if (const auto h = values.text("guide-held")) {
+      if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");
+      o.guide_held = *h == "yes";
+    }
     return std::make_unique<DodgePlanner>(std::move(o));
   };
   registry.add(std::move(info));

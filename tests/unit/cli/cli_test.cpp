@@ -201,6 +201,13 @@ TEST(Cli, HelpListsEveryRegisteredPlannerAndItsOptions) {
       EXPECT_NE(bench.find("--" + o.name), std::string::npos) << o.name;
     }
   }
+  // The learned planner's deployment-time changes are checked.
+  const Result gamma = dodge({"plan", "--planner", "dodge", "--gamma", "1.5"});
+  EXPECT_EQ(gamma.status, 2);
+  EXPECT_NE(gamma.err.find("gamma: expected a number in [0, 1], found '1.5'"), std::string::npos) << gamma.err;
+  const Result held = dodge({"plan", "--planner", "dodge", "--guide-held", "maybe"});
+  EXPECT_EQ(held.status, 2);
+  EXPECT_NE(held.err.find("guide-held: expected yes or no, found 'maybe'"), std::string::npos) << held.err;
   // An option no planner declares is an unknown option.
   EXPECT_EQ(dodge({"plan", "--planner", "voronoi", "--iterations", "5"}).status, 2);
 }

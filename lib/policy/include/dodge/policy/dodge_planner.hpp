@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "dodge/plan/balance.hpp"
 #include "dodge/plan/planner.hpp"
@@ -23,6 +24,10 @@ struct DodgeOptions {
   bool sample = false;           // draw actions from the policy (seeded) instead of greedy decoding
   plan::PostPass post_pass = {}; // trim and balance after the last round
   int threads = 1;               // for each decision (PolicyNet::setThreads); same plan for any count
+  // Deployment-time changes to what the policy file says, for experiments (the weights were
+  // trained with the file's values): gamma of eq. (10), and whether held candidates are guided.
+  std::optional<double> gamma = std::nullopt;
+  std::optional<bool> guide_held = std::nullopt;
 };
 
 class DodgePlanner final : public plan::Planner {
@@ -44,7 +49,8 @@ class DodgePlanner final : public plan::Planner {
   LoadedPolicy policy_;
 };
 
-// Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance.
+// Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance,
+// gamma G, guide-held yes|no.
 void registerDodgePlanner(plan::PlannerRegistry& registry);
 
 }  // namespace dodge::policy
