@@ -15,8 +15,8 @@ int FirstCandidateChooser::choose(const policy::CoverageEnv& env, int robot) {
 namespace {
 
 policy::PolicyConfig withPlanning(policy::PolicyConfig config, const config::PlanningOptions& planning) {
-  config.lookahead = planning.lookahead;
-  config.gamma = planning.gamma;
+  if (planning.lookahead) config.lookahead = *planning.lookahead;
+  if (planning.gamma) config.gamma = *planning.gamma;
   return config;
 }
 

@@ -231,7 +231,7 @@ PlanningOptions readPlanning(const YamlMap& top) {
   if (section.has("lookahead")) planning.lookahead = static_cast<int>(section.integer("lookahead", 0, 10));
   if (section.has("gamma")) {
     planning.gamma = section.number("gamma");
-    if (planning.gamma < 0.0 || planning.gamma > 1.0) section.failValue("gamma");
+    if (*planning.gamma < 0.0 || *planning.gamma > 1.0) section.failValue("gamma");
   }
   if (section.has("greedy")) planning.greedy = section.boolean("greedy");
   if (section.has("seed")) planning.seed = section.unsignedInteger("seed");
@@ -417,8 +417,10 @@ std::uint64_t missionHash(const Mission& mission) {
   hashPolicy(h, mission.policy);
 
   h.text("planning");
-  h.i64(mission.planning.lookahead);
-  h.f64(mission.planning.gamma);
+  // A value given hashes as it always did; an absent one (the policy's) as a value no mission
+  // can give.
+  h.i64(mission.planning.lookahead.value_or(-1));
+  h.f64(mission.planning.gamma.value_or(-1.0));
   h.u64(mission.planning.greedy ? 1 : 0);
   h.u64(mission.planning.seed);
   h.u64(mission.planning.post_pass.trim ? 0 : 1);  // keep_overlap, as the hash always had it
@@ -475,8 +477,10 @@ std::string formatMission(const Mission& mission) {
     out << "  - {id: " << r.id << ", start: {cell: [" << r.cell.row << ", " << r.cell.col << "]}}\n";
   }
   out << "policy: " << quoted(fs::absolute(mission.policy).lexically_normal().generic_string()) << "\n";
-  out << "planning: {lookahead: " << mission.planning.lookahead << ", gamma: " << exactNumber(mission.planning.gamma)
-      << ", greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed
+  out << "planning: {";
+  if (mission.planning.lookahead) out << "lookahead: " << *mission.planning.lookahead << ", ";
+  if (mission.planning.gamma) out << "gamma: " << exactNumber(*mission.planning.gamma) << ", ";
+  out << "greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed
       << ", keep_overlap: " << (mission.planning.post_pass.trim ? "false" : "true")
       << ", balance: " << (mission.planning.post_pass.balance ? "true" : "false") << "}\n";
   out << "timing: {heartbeat_period_ms: " << mission.timing.heartbeat_period_ms

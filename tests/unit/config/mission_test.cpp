@@ -79,7 +79,7 @@ TEST(MissionTest, YardExampleLoads) {
   EXPECT_EQ(mission.policy, file.parent_path() / "../policy/dodge.policy");
   // The example spells out every default.
   EXPECT_EQ(mission.planning.lookahead, 2);
-  EXPECT_DOUBLE_EQ(mission.planning.gamma, 0.2);
+  EXPECT_EQ(mission.planning.gamma, 0.2);
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);
   EXPECT_EQ(mission.timing.heartbeat_period_ms, 100);
@@ -99,6 +99,12 @@ TEST(MissionTest, FormattedMissionReadsBackWithTheSameHash) {
     const std::string text = formatMission(mission);
     const Mission back = parseMission(text, "formatted.yaml", dir.path());
     EXPECT_EQ(missionHash(back), missionHash(mission)) << name << ":\n" << text;
+    Mission without = mission;  // gamma left to the policy is written so, and hashes apart
+    without.planning.gamma.reset();
+    const Mission back_without = parseMission(formatMission(without), "formatted.yaml", dir.path());
+    EXPECT_FALSE(back_without.planning.gamma);
+    EXPECT_EQ(missionHash(back_without), missionHash(without));
+    EXPECT_NE(missionHash(without), missionHash(mission));
     EXPECT_EQ(back.robots.size(), mission.robots.size());
     EXPECT_EQ(back.planning.gamma, 0.3);
     EXPECT_EQ(back.execution.speed_cells_per_s, 123.456);
@@ -141,8 +147,9 @@ TEST(MissionTest, LeftOutKeysTakeTheirDefaults) {
   const Mission mission = parse(kMapAndRobots);
   EXPECT_EQ(mission.source, "mission.yaml");
   EXPECT_EQ(mission.policy, policy::defaultPolicyPath());
-  EXPECT_EQ(mission.planning.lookahead, 2);
-  EXPECT_DOUBLE_EQ(mission.planning.gamma, 0.2);
+  // Left out, gamma and f are the policy file's.
+  EXPECT_FALSE(mission.planning.lookahead);
+  EXPECT_FALSE(mission.planning.gamma);
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);
   EXPECT_TRUE(mission.planning.post_pass.trim);
@@ -158,7 +165,7 @@ TEST(MissionTest, EmptySectionsAndAnEmptyPolicyTakeTheDefaults) {
   const Mission mission =
       parse(withRest("policy: \"\"\nplanning:\ntiming:\n  # nothing set\nexecution: {}\nreplan:\n"));
   EXPECT_EQ(mission.policy, policy::defaultPolicyPath());
-  EXPECT_EQ(mission.planning.lookahead, 2);
+  EXPECT_FALSE(mission.planning.lookahead);
   EXPECT_EQ(mission.timing.dead_after_ms, 1000);
   EXPECT_DOUBLE_EQ(mission.execution.speed_cells_per_s, 20.0);
   EXPECT_EQ(mission.replan.participants, ReplanParticipants::neighbours);
@@ -174,7 +181,7 @@ TEST(MissionTest, ReadsEveryOption) {
                      "replan: {participants: all}\n"));
   EXPECT_EQ(mission.policy, fs::path("/opt/dodge/fleet.policy"));
   EXPECT_EQ(mission.planning.lookahead, 0);
-  EXPECT_DOUBLE_EQ(mission.planning.gamma, 1.0);
+  EXPECT_EQ(mission.planning.gamma, 1.0);
   EXPECT_FALSE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 18446744073709551615ULL);
   EXPECT_FALSE(mission.planning.post_pass.trim);
@@ -637,10 +644,12 @@ TEST_F(MissionHashTest, SameMissionSameHash) { EXPECT_EQ(hashOf(kBase), hashOf(k
 
 TEST_F(MissionHashTest, LayoutCommentsAndDefaultsDoNotChangeIt) {
   const std::uint64_t base = hashOf(kBase);
-  // Flow style, keys in another order, no comments, the defaults left out, robots listed the
-  // other way round, a start given as the pose of the same cell, the same policy bytes elsewhere.
+  // Flow style, keys in another order, no comments, the defaults left out (gamma and f, whose
+  // default is the policy's, given), robots listed the other way round, a start given as the
+  // pose of the same cell, the same policy bytes elsewhere.
   EXPECT_EQ(hashOf("robots: [{start: {cell: [3, 4]}, id: 1}, {id: 0, start: {pose: [0.5, 3.5]}}]\n"
                    "policy: copy-of-a.policy\n"
+                   "planning: {gamma: 0.2, lookahead: 2}\n"
                    "map: {file: \"./field.txt\"}\n"),
             base);
   EXPECT_EQ(hashOf(changed("# base mission\n", "# another comment\n\n")), base);
@@ -660,6 +669,8 @@ TEST_F(MissionHashTest, EachThingRobotsAgreeOnChangesIt) {
       {"policy: a.policy", "policy: b.policy"},                              // policy bytes
       {"lookahead: 2", "lookahead: 3"},
       {"gamma: 0.2", "gamma: 0.25"},
+      {"  gamma: 0.2\n", ""},      // gamma left to the policy file
+      {"  lookahead: 2\n", ""},    // f left to the policy file
       {"greedy: true", "greedy: false"},
       {"seed: 1", "seed: 2"},
       {"keep_overlap: false", "keep_overlap: true"},

@@ -19,7 +19,8 @@
 //                              #   dodge::defaultPolicyPath(). Not read here (see missionHash).
 //   planning:                  # optional, as are all its keys
 //     lookahead: 2             #   f of heuristic guidance, eq. (10): an integer in 0..10
-//     gamma: 0.2               #   gamma of eq. (10): a number in [0, 1]
+//     gamma: 0.2               #   gamma of eq. (10): a number in [0, 1]; both absent: the
+//                              #   policy file's (what its weights were trained with)
 //     greedy: true             #   true or false; false samples actions, seeded by `seed`
 //     seed: 1                  #   a non-negative integer (up to 2^64 - 1)
 //     keep_overlap: false      #   true or false; false keeps a cell claimed twice in one subarea
@@ -59,8 +60,8 @@
 namespace dodge::config {
 
 struct PlanningOptions {
-  int lookahead = 2;       // f of heuristic guidance, eq. (10); 0..10
-  double gamma = 0.2;      // gamma of eq. (10); [0, 1]
+  std::optional<int> lookahead;  // f of heuristic guidance, eq. (10); 0..10; absent: the policy's
+  std::optional<double> gamma;   // gamma of eq. (10); [0, 1]; absent: the policy's
   bool greedy = true;      // greedy decoding; false samples actions seeded by `seed`
   std::uint64_t seed = 1;  // the plan's random choices
   plan::PostPass post_pass;  // keep_overlap: !post_pass.trim; balance: post_pass.balance
