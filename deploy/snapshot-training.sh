@@ -2,7 +2,7 @@
 # Stops the training run cleanly (SIGINT: it checkpoints), copies what resuming needs into
 # configs/policy/ (checkpoint, learning curve, the policy as the shipped dodge.policy), and
 # with --restart starts the run again from that checkpoint, passing any further options to
-# `dodge train` (e.g. --lr 1e-4, which the shipped run uses since episode 84640).
+# `dodge train` (e.g. --lr 1e-4 --mix-sizes, which the shipped run uses).
 # usage: deploy/snapshot-training.sh [RUN_DIR] [--restart [TRAIN OPTIONS]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +19,6 @@ cp "$run/checkpoint.bin" "$run/curve.csv" "$run/curve.svg" configs/policy/traini
 cp "$run/policy.bin" configs/policy/dodge.policy
 echo "snapshot of $run: $(tail -n 1 "$run/curve.csv" | cut -d, -f2) episodes"
 if [[ $restart == --restart ]]; then
-  nohup nice -n 10 build/native/cli/dodge train --out "$run" --episodes 400000 --threads 2 "$@" >>"$run.log" 2>&1 &
+  nohup nice -n 10 build/release/cli/dodge train --out "$run" --episodes 400000 --threads 2 "$@" >>"$run.log" 2>&1 &
   echo "restarted: pid $!"
 fi

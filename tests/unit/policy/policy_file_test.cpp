@@ -119,12 +119,14 @@ TEST(PolicyFile, RefusesNonFiniteWeights) {
   EXPECT_EQ(decodeError(f), "p.policy: tensor 'embed.w': value 3 is not finite");
 }
 
-// The committed policy still loads (its test vectors replay), with the values it was trained
-// to, and plays the episode it played when this test was written (recorded before the
-// parameters moved into one flat buffer).
-TEST(PolicyFile, TheCommittedPolicyLoadsAndDecidesAsRecorded) {
-  const auto path = std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy";
+// The format 1 policy (shipped until format 2; configs/policy/v1/) still loads (its test vectors
+// replay), with the values it was trained to, guides every candidate as it was trained to, and
+// plays the episode it played when this test was written (recorded before the parameters moved
+// into one flat buffer).
+TEST(PolicyFile, TheFormatOnePolicyLoadsAndDecidesAsRecorded) {
+  const auto path = std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "v1" / "dodge.policy";
   const LoadedPolicy p = loadPolicy(path);
+  EXPECT_TRUE(p.config.guide_held);
   EXPECT_EQ(p.params.valueCount(), 131840U);
   Fnv1a values;
   p.params.forEachTensor([&](const std::string& name, const float* data, std::size_t n, const std::vector<int>&) {
@@ -144,6 +146,21 @@ TEST(PolicyFile, TheCommittedPolicyLoadsAndDecidesAsRecorded) {
   EXPECT_TRUE(env.fullCoverage());
   EXPECT_EQ(runner.decisions(), 135);
   EXPECT_EQ(chosen.value(), 0x57C7AE0A295CC0C6ULL);
+}
+
+// The shipped policy is format 2: guidance only on candidates nobody holds, gamma and f of the
+// paper; it covers a small terrain without a cell held twice, as chosen.
+TEST(PolicyFile, TheShippedPolicyIsFormatTwoAndPlansWithoutOverlap) {
+  const LoadedPolicy p = loadPolicy(std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy");
+  EXPECT_FALSE(p.config.guide_held);
+  EXPECT_DOUBLE_EQ(p.config.gamma, 0.2);
+  EXPECT_EQ(p.config.lookahead, 2);
+  const map::Terrain t = map::generateTerrain({12, 12, 4, 4});
+  CoverageEnv env(t.grid, t.starts, {0, 1, 2, 3}, p.config.envConfig(false));
+  EpisodeRunner<float> runner(p.config);
+  runner.play(p.params, env, Decoding::kGreedy, nullptr, false);
+  EXPECT_TRUE(env.fullCoverage());
+  EXPECT_EQ(env.overlap(), 0);
 }
 
 }  // namespace
