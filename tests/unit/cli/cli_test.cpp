@@ -105,9 +105,11 @@ double metric(const std::string& out, const std::string& planner, int column) {
 double ratio(const std::string& out, const std::string& planner) { return metric(out, planner, 5); }
 double overlapRate(const std::string& out, const std::string& planner) { return metric(out, planner, 6); }
 
-// The shipped policy claims cells twice on this terrain; by default they are trimmed.
+// The format 1 policy claims cells twice on this terrain (the shipped one does not); by default
+// they are trimmed.
 TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
-  const std::vector<std::string> base{"plan", "--terrain", "20x20:1", "--robots", "8", "--planner", "dodge"};
+  const std::vector<std::string> base{"plan",     "--terrain", "20x20:1", "--robots", "8", "--planner", "dodge",
+                                      "--policy", std::string(DODGE_CONFIGS_DIR) + "/policy/v1/dodge.policy"};
   const Result trimmed = dodge(base);
   std::vector<std::string> keep = base;
   keep.push_back("--keep-overlap");
