@@ -35,7 +35,7 @@ int pickAction(VectorIn<T> p, std::span<const std::uint8_t> allowed, Decoding de
 
 template <typename T>
 DecisionStep<T>::DecisionStep(const PolicyConfig& config)
-    : config_(config), net_(config), node_features_(static_cast<std::size_t>(config.featureDim())) {}
+    : net_(config), node_features_(static_cast<std::size_t>(config.featureDim())) {}
 
 template <typename T>
 void DecisionStep<T>::feed(const PolicyParams<T>& params, const CoverageEnv& env, int robot, int node,
@@ -51,7 +51,7 @@ void DecisionStep<T>::feed(const PolicyParams<T>& params, const CoverageEnv& env
 template <typename T>
 void DecisionStep<T>::evaluate(const PolicyParams<T>& params, const CoverageEnv& env, int robot,
                                RowVectorIn<T> query, Observation<T>& obs) {
-  observe(env, robot, config_, obs);
+  observe(env, robot, net_.config(), obs);
   net_.forward(params, obs, query);
 }
 

@@ -1,10 +1,10 @@
 #include "dodge/policy/dodge_planner.hpp"
 
-#include <exception>
 #include <numeric>
 #include <string>
 
 #include "dodge/core/error.hpp"
+#include "dodge/core/yaml_support.hpp"
 
 namespace dodge::policy {
 
@@ -68,15 +68,9 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
     o.post_pass.balance = !values.has("no-balance");
     o.threads = static_cast<int>(values.integer("threads").value_or(1));
     if (const auto g = values.text("gamma")) {
-      std::size_t used = 0;
-      double v = -1;
-      try {
-        v = std::stod(*g, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != g->size() || !(v >= 0.0 && v <= 1.0)) throw UsageError("gamma: expected a number in [0, 1], found '" + *g + "'");
-      o.gamma = v;
+      const auto v = detail::parseNumber(*g);
+      if (!v || *v < 0.0 || *v > 1.0) throw UsageError("gamma: expected a number in [0, 1], found '" + *g + "'");
+      o.gamma = *v;
     }
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");

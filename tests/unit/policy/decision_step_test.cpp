@@ -91,15 +91,27 @@ TEST(DecisionStep, ProbabilitiesAndGradientComeFromTheSoftmaxLayers) {
   EXPECT_EQ(grad.embed_w, expected.embed_w);
 }
 
+// A 2x4 field where robot 0 starts at cell 1 and robot 1 at cell 0: robot 0's candidates are
+// 0 (held by robot 1), 2 and 5.
+struct HeldCandidateScene {
+  map::CellGrid grid = map::parseTextMap("....\n....\n", "g").grid;
+  CoverageEnv env{grid, {1, 0}, {0, 1}, tinyConfig().envConfig(false)};
+};
+
+template <typename T>
+PolicyParams<T> tinyParams(const PolicyConfig& config) {
+  Rng init(2);
+  PolicyParams<T> params;
+  params.initialize(config, init);
+  return params;
+}
+
 // With the rule active the lazy node and the held candidates are never chosen, however likely.
 TEST(DecisionStep, ForcedExpansionMasksTheLazyNodeAndHeldCandidates) {
   const PolicyConfig config = tinyConfig();
-  const map::CellGrid grid = map::parseTextMap("....\n....\n", "g").grid;
-  // Robot 0 starts at cell 1, robot 1 at cell 0: robot 0's candidates are 0 (held), 2 and 5.
-  CoverageEnv env(grid, {1, 0}, {0, 1}, config.envConfig(false));
-  Rng init(2);
-  PolicyParams<float> params;
-  params.initialize(config, init);
+  const HeldCandidateScene scene;
+  const CoverageEnv& env = scene.env;
+  const PolicyParams<float> params = tinyParams<float>(config);
   DecisionStep<float> step(config);
   const RowVector<float> query = RowVector<float>::Zero(config.d);
   Observation<float> obs;
@@ -119,11 +131,9 @@ TEST(DecisionStep, ForcedExpansionMasksTheLazyNodeAndHeldCandidates) {
 // no potential nodes, so its logit is a' (eq. 9); format 1 guides it as every other candidate.
 TEST(DecisionStep, HeldCandidatesKeepTheirOwnScoreUnlessGuideHeld) {
   PolicyConfig config = tinyConfig();
-  const map::CellGrid grid = map::parseTextMap("....\n....\n", "g").grid;
-  CoverageEnv env(grid, {1, 0}, {0, 1}, config.envConfig(false));  // robot 0's candidate 0 is held
-  Rng init(2);
-  PolicyParams<double> params;
-  params.initialize(config, init);
+  const HeldCandidateScene scene;
+  const CoverageEnv& env = scene.env;
+  const PolicyParams<double> params = tinyParams<double>(config);
   const RowVector<double> query = RowVector<double>::Zero(config.d);
   for (const bool guide_held : {false, true}) {
     config.guide_held = guide_held;

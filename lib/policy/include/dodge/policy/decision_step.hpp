@@ -92,7 +92,6 @@ class DecisionStep {
   PolicyNet<T>& net() { return net_; }
 
  private:
-  PolicyConfig config_;
   PolicyNet<T> net_;
   std::vector<float> node_features_;
   Vector<T> dlogits_;
