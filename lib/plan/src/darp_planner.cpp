@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,13 @@ namespace {
 using map::CellId;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kNone = -1;
 // Every this many iterations the evaluation matrices are brought back near 1, by powers of two
 // (exact), so that m_i and the compounded factors can neither overflow nor underflow.
 constexpr int kRescalePeriod = 256;
+// Up to this many cut-off cells, their Euclidean distances are taken directly, not by a transform.
+constexpr std::size_t kDirectSources = 6;
 
 // One DARP run. Free cells are numbered 0..F-1 in ascending cell-id order ("slots"); per-cell,
 // per-robot arrays are laid out [slot * m + robot], so the argmin over robots reads one run.
@@ -37,7 +41,15 @@ class DarpSolver {
   void evaluate();
   void correctFairShares(int threshold);
   void correctConnectivity(int robot);
+  void correctConnectivityEuclidean(int robot, int home);
+  bool isGoal(int threshold) const;
+  struct Affine {
+    double gain;
+    double offset;
+  };
+  std::optional<Affine> multiplierScale(const std::vector<double>& d) const;
   int bfs(std::size_t sources, std::vector<int>& dist);
+  double squaredDistanceTransform(std::vector<double>& d);
   void rescale();
   Partition partition(const std::vector<int>& owner) const;
 
@@ -69,6 +81,14 @@ class DarpSolver {
   std::vector<int> dist_r_;      // BFS distance to R_i per slot
   std::vector<int> dist_q_;      // BFS distance to Q_i per slot
   std::vector<double> diff_;     // dist(x, R_i) / max - dist(x, Q_i) / max per slot
+  // Euclidean distances (connectivity_distance kEuclidean): per grid cell, rows x cols.
+  std::vector<double> edt_r_;
+  std::vector<double> edt_q_;
+  std::vector<double> edt_f_;    // scratch: one row or column
+  std::vector<double> edt_z_;
+  std::vector<int> edt_v_;
+  double ref_fair_ = 0.0;        // (F - m) / m, the Python implementation's DesireableAssign
+  int first_threshold_ = 1;
 
   std::vector<int> best_owner_;  // the most balanced connected assignment seen
   double best_worst_ = kInf;
@@ -105,13 +125,34 @@ DarpSolver::DarpSolver(const Problem& problem, const DarpOptions& options)
   initial_.assign(f * m, kInf);
   std::vector<int> dist;
   std::vector<CellId> queue;
-  for (std::size_t r = 0; r < m; ++r) {
-    graph.distances(std::span<const CellId>(&problem.starts[r], 1), {}, dist, queue);
-    for (std::size_t j = 0; j < f; ++j) {
-      const int d = dist[static_cast<std::size_t>(cell_of_[j])];
-      if (d != map::kUnreachable) initial_[j * m + r] = d;
+  if (options_.start_distance == DarpDistance::kGeodesic) {
+    for (std::size_t r = 0; r < m; ++r) {
+      graph.distances(std::span<const CellId>(&problem.starts[r], 1), {}, dist, queue);
+      for (std::size_t j = 0; j < f; ++j) {
+        const int d = dist[static_cast<std::size_t>(cell_of_[j])];
+        if (d != map::kUnreachable) initial_[j * m + r] = d;
+      }
+    }
+  } else {
+    for (std::size_t r = 0; r < m; ++r) {
+      const map::Cell s = grid_.cell(problem.starts[r]);
+      for (std::size_t j = 0; j < f; ++j) {
+        const map::Cell c = grid_.cell(cell_of_[j]);
+        initial_[j * m + r] = std::hypot(static_cast<double>(c.row - s.row), static_cast<double>(c.col - s.col));
+      }
     }
   }
+  if (options_.connectivity_distance == DarpDistance::kEuclidean) {
+    const auto g = static_cast<std::size_t>(grid_.size());
+    const auto side = static_cast<std::size_t>(std::max(grid_.rows(), grid_.cols()));
+    edt_r_.resize(g);
+    edt_q_.resize(g);
+    edt_f_.resize(side);
+    edt_z_.resize(side + 1);
+    edt_v_.resize(side);
+  }
+  ref_fair_ = static_cast<double>(f_ - m_) / m_;
+  if (options_.reference_goal) first_threshold_ = (f_ - m_) % m_ == 0 ? 0 : 1;
 
   eval_.resize(f * m);
   scale_.resize(m);
@@ -207,13 +248,17 @@ void DarpSolver::evaluate() {
 // * (TotalNegPerc / 2). Robots above upperThres grow E_i, robots below downThres shrink it, robots
 // in between keep it.
 void DarpSolver::correctFairShares(int threshold) {
-  const double n = f_;
+  // The Python implementation: thresholds over every tile of the grid, errors over the free
+  // cells other than the starts (its NoTiles and effectiveSize).
+  const double n = options_.reference_goal ? grid_.size() : f_;
+  const double eff = options_.reference_goal ? f_ - m_ : f_;
+  const int own = options_.reference_goal ? 1 : 0;  // the start cell, left out of the counts
   const double down = (n - threshold * (m_ - 1.0)) / (n * m_);  // downThres
   const double up = (n + threshold) / (n * m_);                 // upperThres
   double total_neg_perc = 0.0;                                   // TotalNegPerc: sum of -divFairError where < 0
   double total_neg_plain = 0.0;                                  // totalNegPlainErrors
   for (int k : count_) {
-    const double plain = k / n;  // plainErrors
+    const double plain = (k - own) / eff;  // plainErrors
     if (plain > up) {
       total_neg_perc += plain - up;
       total_neg_plain += plain;
@@ -221,11 +266,11 @@ void DarpSolver::correctFairShares(int threshold) {
   }
   if (total_neg_plain == 0.0) return;
   for (std::size_t r = 0; r < static_cast<std::size_t>(m_); ++r) {
-    const double plain = count_[r] / n;
+    const double plain = (count_[r] - own) / eff;
     const double step = (plain / total_neg_plain) * (total_neg_perc / 2.0);
     if (plain > up) {
       scale_[r] *= 1.0 + step;
-    } else if (plain < down) {
+    } else if (plain < down || options_.shrink_in_band) {
       scale_[r] *= 1.0 - step;
     }
   }
@@ -256,6 +301,10 @@ void DarpSolver::correctConnectivity(int robot) {
   const auto m = static_cast<std::size_t>(m_);
   const auto r = static_cast<std::size_t>(robot);
   const int home = label_[static_cast<std::size_t>(start_[r])];
+  if (options_.connectivity_distance == DarpDistance::kEuclidean) {
+    correctConnectivityEuclidean(robot, home);
+    return;
+  }
   std::fill(dist_r_.begin(), dist_r_.end(), kNone);
   std::fill(dist_q_.begin(), dist_q_.end(), kNone);
   // One pass for both source sets: R_i straight into the queue, Q_i aside until R_i's BFS is done.
@@ -275,23 +324,123 @@ void DarpSolver::correctConnectivity(int robot) {
   std::copy(q_sources_.begin(), q_sources_.begin() + static_cast<std::ptrdiff_t>(n_q), queue_.begin());
   const double inv_q = 1.0 / bfs(n_q, dist_q_);
   // dist(x, R_i) / max - dist(x, Q_i) / max, then scaled into [1 - cc, 1 + cc]. Cells in another
-  // part of the free space (no distance) are left alone.
+  // part of the free space (no distance: NaN) are left alone.
+  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
+    diff_[s] = dist_r_[s] == kNone ? kNaN : dist_r_[s] * inv_r - dist_q_[s] * inv_q;
+  }
+  const auto scale = multiplierScale(diff_);
+  if (!scale) return;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
+    if (!std::isnan(diff_[s])) eval_[s * m + r] *= diff_[s] * scale->gain + scale->offset;
+  }
+}
+
+// Squared Euclidean distance of every grid cell to the nearest cell with d == 0, through
+// obstacles (Felzenszwalb and Huttenlocher's two-pass transform); d holds 0 at the sources and a
+// large value elsewhere on entry. Returns the largest distance (not squared), at least 1.
+double DarpSolver::squaredDistanceTransform(std::vector<double>& d) {
+  const int rows = grid_.rows();
+  const int cols = grid_.cols();
+  auto pass = [&](int n, int first, int stride) {
+    double* f = edt_f_.data();
+    double* z = edt_z_.data();
+    int* v = edt_v_.data();
+    for (int q = 0; q < n; ++q) f[q] = d[static_cast<std::size_t>(first + q * stride)];
+    int k = 0;
+    v[0] = 0;
+    z[0] = -kInf;
+    z[1] = kInf;
+    // Where the parabola from q passes below the lower envelope's last one, that one is dropped.
+    auto meet = [&](int q, int p) {
+      return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+    };
+    for (int q = 1; q < n; ++q) {
+      double s = meet(q, v[k]);
+      while (s <= z[k]) s = meet(q, v[--k]);  // z[0] = -inf ends it
+      ++k;
+      v[k] = q;
+      z[k] = s;
+      z[k + 1] = kInf;
+    }
+    k = 0;
+    for (int q = 0; q < n; ++q) {
+      while (z[k + 1] < q) ++k;
+      const double dq = q - v[k];
+      d[static_cast<std::size_t>(first + q * stride)] = dq * dq + f[v[k]];
+    }
+  };
+  for (int c = 0; c < cols; ++c) pass(rows, c, cols);
+  for (int r = 0; r < rows; ++r) pass(cols, r * cols, 1);
+  return std::max(1.0, std::sqrt(*std::max_element(d.begin(), d.end())));
+}
+
+// C_i as the Python implementation computes it: Euclidean distance transforms over the whole grid
+// (scipy's distance_transform_edt), the difference normalised over every tile.
+void DarpSolver::correctConnectivityEuclidean(int robot, int home) {
+  const auto m = static_cast<std::size_t>(m_);
+  const auto r = static_cast<std::size_t>(robot);
+  constexpr double kFar = 1e30;
+  std::fill(edt_r_.begin(), edt_r_.end(), kFar);
+  std::size_t n_q = 0;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
+    if (owner_[s] != robot) continue;
+    if (label_[s] == home) {
+      edt_r_[static_cast<std::size_t>(cell_of_[s])] = 0.0;
+    } else {
+      q_sources_[n_q++] = cell_of_[s];
+    }
+  }
+  const double inv_r = 1.0 / squaredDistanceTransform(edt_r_);
+  double inv_q = 0.0;
+  if (n_q <= kDirectSources) {
+    // A few cut-off cells (the usual case): the nearest of them directly, cheaper than a transform.
+    const int cols = grid_.cols();
+    double far = 0.0;
+    for (int c = 0; c < grid_.size(); ++c) {
+      const int row = c / cols;
+      const int col = c % cols;
+      double best = kFar;
+      for (std::size_t k = 0; k < n_q; ++k) {
+        const double dr = row - q_sources_[k] / cols;
+        const double dc = col - q_sources_[k] % cols;
+        best = std::min(best, dr * dr + dc * dc);
+      }
+      edt_q_[static_cast<std::size_t>(c)] = best;
+      far = std::max(far, best);
+    }
+    inv_q = 1.0 / std::max(1.0, std::sqrt(far));
+  } else {
+    std::fill(edt_q_.begin(), edt_q_.end(), kFar);
+    for (std::size_t k = 0; k < n_q; ++k) edt_q_[static_cast<std::size_t>(q_sources_[k])] = 0.0;
+    inv_q = 1.0 / squaredDistanceTransform(edt_q_);
+  }
+  for (std::size_t c = 0; c < edt_r_.size(); ++c) edt_r_[c] = std::sqrt(edt_r_[c]) * inv_r - std::sqrt(edt_q_[c]) * inv_q;
+  const auto scale = multiplierScale(edt_r_);
+  if (!scale) return;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
+    eval_[s * m + r] *= edt_r_[static_cast<std::size_t>(cell_of_[s])] * scale->gain + scale->offset;
+  }
+}
+
+// C_i = d * gain + offset maps the range of the d that are not NaN onto [1 - cc, 1 + cc]; none
+// when they are all equal.
+std::optional<DarpSolver::Affine> DarpSolver::multiplierScale(const std::vector<double>& d) const {
   double lo = kInf;
   double hi = -kInf;
-  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
-    const double d = dist_r_[s] == kNone ? 0.0 : dist_r_[s] * inv_r - dist_q_[s] * inv_q;
-    diff_[s] = d;
-    if (dist_r_[s] == kNone) continue;
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
+  for (double v : d) {
+    if (std::isnan(v)) continue;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
   }
-  if (!(hi > lo)) return;
+  if (!(hi > lo)) return std::nullopt;
   const double cc = options_.connectivity_variation;
   const double gain = 2.0 * cc / (hi - lo);
-  const double offset = 1.0 - cc - lo * gain;
-  for (std::size_t s = 0; s < static_cast<std::size_t>(f_); ++s) {
-    if (dist_r_[s] != kNone) eval_[s * m + r] *= diff_[s] * gain + offset;
-  }
+  return Affine{gain, 1.0 - cc - lo * gain};
+}
+
+bool DarpSolver::isGoal(int threshold) const {
+  // worst_ = max |k_i - f| = max |(k_i - 1) - (F - m) / m|: the same measure with or without starts.
+  return options_.reference_goal ? worst_ <= threshold + 1e-9 : worst_ < threshold;
 }
 
 // Moves each column's magnitude into m_i and keeps the m_i near 1, by powers of two only, so every
@@ -328,16 +477,23 @@ Partition DarpSolver::partition(const std::vector<int>& owner) const {
 DarpResult DarpSolver::run() {
   DarpResult result;
   int budget = options_.max_iterations;
+  if (budget == 0) {
+    const double automatic = 6e8 / (static_cast<double>(f_) * m_);
+    budget = static_cast<int>(std::clamp(automatic, 20000.0, 80000.0));
+  }
   // The first assignment, from geodesic distances alone, is connected (the cell before x on a
   // shortest path from x's robot goes to the same robot), so best_worst_ < F after round one and
   // the loop ends by t = F at the latest.
-  for (int threshold = 1; threshold <= f_ + 1; ++threshold, budget = std::max(1, budget / 2)) {
-    if (best_worst_ < threshold) {
-      result.threshold_cells = threshold;
-      result.partition = partition(best_owner_);
-      return result;
-    }
-    restart();
+  auto answer = [&](const std::vector<int>& owner, double worst) {
+    result.threshold_cells = static_cast<int>(std::floor(worst + 1e-9)) + 1;
+    result.partition = partition(owner);
+    return result;
+  };
+  for (int threshold = first_threshold_; threshold <= f_ + 1; ++threshold, budget = std::max(1, budget / 2)) {
+    const bool best_meets = options_.reference_goal ? best_worst_ <= threshold + 1e-9 : best_worst_ < threshold;
+    if (best_meets) return answer(best_owner_, best_worst_);
+    if (options_.last_threshold > 0 && threshold > options_.last_threshold) break;
+    if (threshold == first_threshold_ || options_.restart_rounds) restart();
     int split_streak = 0;  // iterations in a row whose regions were not all connected
     for (int it = 0; it < budget; ++it) {
       evaluate();
@@ -345,11 +501,7 @@ DarpResult DarpSolver::run() {
       split_streak = split_ > 0 ? split_streak + 1 : 0;
       if (options_.stall_iterations > 0 && split_streak >= options_.stall_iterations) break;
       if (split_ == 0) {
-        if (worst_ < threshold) {
-          result.threshold_cells = threshold;
-          result.partition = partition(owner_);
-          return result;
-        }
+        if (isGoal(threshold)) return answer(owner_, worst_);
         if (worst_ < best_worst_) {
           best_worst_ = worst_;
           best_owner_ = owner_;  // same size: no allocation
@@ -363,17 +515,21 @@ DarpResult DarpSolver::run() {
       if (result.iterations % kRescalePeriod == 0) rescale();
     }
   }
-  // Not reached: round one records the connected first assignment, so best_worst_ < F.
-  result.threshold_cells = f_ + 1;
-  result.partition = partition(best_owner_);
+  // With geodesic distances only after the last threshold: round one records the connected first
+  // assignment, so best_worst_ < F. Euclidean ones can keep a region split in every iteration.
+  if (best_worst_ < kInf) return answer(best_owner_, best_worst_);
+  result.connected = false;
   return result;
 }
 
 }  // namespace
 
 DarpPlanner::DarpPlanner(DarpOptions options) : options_(options) {
-  if (options_.max_iterations < 1) {
-    throw UsageError("darp: max_iterations: expected at least 1, found " + std::to_string(options_.max_iterations));
+  if (options_.max_iterations < 0) {
+    throw UsageError("darp: max_iterations: expected 0 (automatic) or more, found " + std::to_string(options_.max_iterations));
+  }
+  if (options_.last_threshold < 0) {
+    throw UsageError("darp: last_threshold: expected 0 (none) or more, found " + std::to_string(options_.last_threshold));
   }
   if (options_.stall_iterations < 0) {
     throw UsageError("darp: stall_iterations: expected 0 (off) or more, found " + std::to_string(options_.stall_iterations));
@@ -387,12 +543,37 @@ DarpPlanner::DarpPlanner(DarpOptions options) : options_(options) {
   }
 }
 
+DarpOptions darpVariant(std::string_view name, std::string_view field) {
+  DarpOptions o;
+  if (name == "dodge") return o;
+  const bool reference = name == "reference";
+  if (!reference && name != "geodesic") {
+    throw UsageError(std::string(field) + ": expected one of dodge, reference, geodesic, found '" + std::string(name) + "'");
+  }
+  // The reference: alice-st/DARP's defaults (MaxIter 80000, dcells 2). Geodesic: the DARP here
+  // before issue 19.
+  o.max_iterations = reference ? 80000 : 20000;
+  o.start_distance = reference ? DarpDistance::kEuclidean : DarpDistance::kGeodesic;
+  o.connectivity_distance = o.start_distance;
+  o.shrink_in_band = reference;
+  o.restart_rounds = !reference;
+  o.reference_goal = reference;
+  o.last_threshold = reference ? 2 : 0;
+  return o;
+}
+
 Partition DarpPlanner::plan(const Problem& problem) const { return solve(problem).partition; }
 
 DarpResult DarpPlanner::solve(const Problem& problem) const {
   validateProblem(problem);  // also makes every free cell reachable, so some E_i^0 is finite there
-  DarpSolver solver(problem, options_);
-  return solver.run();
+  DarpResult result = DarpSolver(problem, options_).run();
+  if (result.connected) return result;
+  // No iteration had every region connected: the geodesic variant always has one (its first).
+  const int spent = result.iterations;
+  result = DarpSolver(problem, darpVariant("geodesic", "darp-variant")).run();
+  result.iterations += spent;
+  result.geodesic_fallback = true;
+  return result;
 }
 
 }  // namespace dodge::plan

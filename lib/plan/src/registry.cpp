@@ -94,7 +94,18 @@ PlannerInfo baseline(std::string name, std::string summary) {
 
 void registerBaselinePlanners(PlannerRegistry& registry) {
   registry.add(baseline<VoronoiPlanner>("voronoi", "each free cell to the robot with the nearest start (geodesic)"));
-  registry.add(baseline<DarpPlanner>("darp", "DARP: distance-based regions balanced iteratively to equal sizes"));
+  PlannerInfo darp{"darp", "DARP: distance-based regions balanced iteratively to equal sizes", {}, {}};
+  darp.options = {{"darp-variant",
+                   OptionSpec::Kind::kText,
+                   "V",
+                   {"dodge (default): Euclidean distances, rounds that carry on,",
+                    "the goal relaxed until met; reference: the choices of the",
+                    "authors' Python implementation; geodesic: this project's",
+                    "DARP before it used Euclidean distances"}}};
+  darp.make = [](const OptionValues& values) {
+    return std::make_unique<DarpPlanner>(darpVariant(values.text("darp-variant").value_or("dodge"), "darp-variant"));
+  };
+  registry.add(std::move(darp));
   registry.add(baseline<MfcPlanner>("mfc", "MFC: multi-robot forest coverage, a rooted min-max tree cover"));
   registry.add(baseline<AwstcPlanner>("awstc", "AWSTC: artificially weighted spanning tree coverage"));
 }

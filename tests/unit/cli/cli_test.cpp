@@ -84,6 +84,18 @@ TEST(Cli, PlanOnAGeneratedTerrainWithDarp) {
   EXPECT_NE(r.out.find("| darp | 5 |"), std::string::npos) << r.out;
 }
 
+// The three variants plan; the reference's and this project's earlier DARP are there to compare.
+TEST(Cli, DarpVariantsPlanAndAnUnknownOneIsNamed) {
+  for (const char* v : {"dodge", "reference", "geodesic"}) {
+    const Result r = dodge({"plan", "--terrain", "20x20:3", "--robots", "5", "--planner", "darp", "--darp-variant", v});
+    ASSERT_EQ(r.status, 0) << v << ": " << r.err;
+    EXPECT_NE(r.out.find("| darp | 5 |"), std::string::npos) << r.out;
+  }
+  const Result bad = dodge({"plan", "--terrain", "20x20:3", "--robots", "5", "--planner", "darp", "--darp-variant", "java"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("darp-variant: expected one of dodge, reference, geodesic, found 'java'"), std::string::npos) << bad.err;
+}
+
 // The committed policy (configs/policy/dodge.policy) loads, passes its test vectors and plans.
 TEST(Cli, TheShippedPolicyPlansWithFullCoverage) {
   const Result r = dodge({"plan", "--terrain", "10x10:4", "--robots", "3", "--planner", "dodge", "--policy",

@@ -89,6 +89,65 @@ TEST(DarpPlanner, BalancesOutdoorTerrainsToTheRoundingLimit) {
   }
 }
 
+// Two 20x20 terrains (12 and 16 robots) where geodesic distances (this project's DARP before)
+// stop above the rounding limit after a round of 20000 iterations, and Euclidean ones, as in the
+// paper and the authors' implementations, reach it within 3000.
+TEST(DarpPlanner, EuclideanDistancesReachTheRoundingLimitWhereGeodesicOnesStop) {
+  DarpOptions geodesic = darpVariant("geodesic", "variant");
+  geodesic.last_threshold = 1;  // round one only: the failure, without the relaxed rounds
+  struct Case {
+    std::uint64_t seed;
+    int robots;
+    double limit;  // ceil(F / m) / (F / m), F = 360
+  };
+  for (const Case c : {Case{8, 12, 1.0}, Case{10, 16, 23.0 / 22.5}}) {
+    const map::Terrain t = map::generateTerrain({20, 20, c.seed, c.robots});
+    const Problem problem{&t.grid, t.starts, c.seed};
+    const DarpResult before = DarpPlanner(geodesic).solve(problem);
+    ASSERT_TRUE(isValidPartition(problem, before.partition));
+    EXPECT_GT(before.threshold_cells, 1) << "seed " << c.seed;
+    EXPECT_EQ(before.iterations, 20000) << "seed " << c.seed;
+    const DarpResult now = DarpPlanner().solve(problem);
+    ASSERT_TRUE(isValidPartition(problem, now.partition));
+    EXPECT_EQ(now.threshold_cells, 1) << "seed " << c.seed;
+    EXPECT_LT(now.iterations, 3000) << "seed " << c.seed;
+    EXPECT_FALSE(now.geodesic_fallback);
+    EXPECT_NEAR(computeMetrics(t.grid, now.partition).ratio, c.limit, 1e-9) << "seed " << c.seed;
+  }
+}
+
+// The reference's schedule: termThr from 0 where (F - m) divides by m, rounds of 80000, 40000 and
+// 20000 iterations, none after termThr = dcells = 2. No split of "01......" is both connected and
+// within 2 cells, so it gives up there and the most balanced connected assignment is the answer.
+TEST(DarpPlanner, ReferenceVariantGivesUpAfterItsLastThreshold) {
+  const map::LoadedMap m = map::parseTextMap("01......\n", "corridor");
+  const Problem problem{&m.grid, startsOf(m), 1};
+  const DarpResult result = DarpPlanner(darpVariant("reference", "variant")).solve(problem);
+  ASSERT_TRUE(isValidPartition(problem, result.partition));
+  EXPECT_EQ(result.partition.subareas[0].cells, range(0, 0));
+  EXPECT_EQ(result.threshold_cells, 4);
+  EXPECT_EQ(result.iterations, 80000 + 40000 + 20000);
+}
+
+TEST(DarpPlanner, VariantNamesAreChecked) {
+  const DarpOptions reference = darpVariant("reference", "variant");
+  EXPECT_EQ(reference.start_distance, DarpDistance::kEuclidean);
+  EXPECT_TRUE(reference.shrink_in_band);
+  EXPECT_FALSE(reference.restart_rounds);
+  EXPECT_TRUE(reference.reference_goal);
+  EXPECT_EQ(reference.last_threshold, 2);
+  const DarpOptions geodesic = darpVariant("geodesic", "variant");
+  EXPECT_EQ(geodesic.start_distance, DarpDistance::kGeodesic);
+  EXPECT_FALSE(geodesic.shrink_in_band);
+  EXPECT_TRUE(geodesic.restart_rounds);
+  try {
+    (void)darpVariant("java", "--darp-variant");
+    FAIL() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--darp-variant: expected one of dodge, reference, geodesic, found 'java'"));
+  }
+}
+
 TEST(DarpPlanner, SameSeedSamePartition) {
   const map::Terrain t = map::generateTerrain({30, 30, 5, 10});
   const Problem problem{&t.grid, t.starts, 5};
@@ -190,8 +249,11 @@ TEST(DarpPlanner, RejectsOptionsOutOfRange) {
     return std::string("no error");
   };
   DarpOptions o;
-  o.max_iterations = 0;
-  EXPECT_THAT(message(o), HasSubstr("max_iterations: expected at least 1, found 0"));
+  o.max_iterations = -1;
+  EXPECT_THAT(message(o), HasSubstr("max_iterations: expected 0 (automatic) or more, found -1"));
+  o = {};
+  o.last_threshold = -1;
+  EXPECT_THAT(message(o), HasSubstr("last_threshold: expected 0 (none) or more, found -1"));
   o = {};
   o.stall_iterations = -1;
   EXPECT_THAT(message(o), HasSubstr("stall_iterations: expected 0 (off) or more, found -1"));

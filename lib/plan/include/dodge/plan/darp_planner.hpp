@@ -4,10 +4,10 @@
 //   for Optimal Multi-Robot Coverage Path Planning", Journal of Intelligent & Robotic Systems 86,
 //   2017, pp. 663-680, doi:10.1007/s10846-016-0461-x.
 // The paper's iteration (its symbols below), with the update rules of the authors' public
-// implementation (athakapo/DARP, Java; its Python port alice-st/DARP), whose names are quoted:
-//   E_i^0(x)  distance of cell x from robot i's start. Here the geodesic BFS distance over the
-//             free cells (map::CellGraph::distances), not the paper's Euclidean one, so a region
-//             never reaches around a wall towards a start that is close but cut off.
+// implementations (athakapo/DARP, Java; alice-st/DARP, Python, "the reference"), whose names are
+// quoted:
+//   E_i^0(x)  distance of cell x from robot i's start: Euclidean, as the paper and both
+//             implementations (DarpOptions::start_distance; geodesic BFS steps optional).
 //   E_i       = m_i * C_i (.) R (.) E_i^0, the evaluation matrix of robot i; C_i and R are
 //             multiplied in again on every iteration (the implementation's FinalUpdateOnMetricMatrix).
 //   A(x)      = argmin_i E_i(x), ties to the lowest index; a start cell always to its own robot.
@@ -15,23 +15,27 @@
 //   m_i       fair-share correction, multiplied in each iteration: correctionMult_i = 1 +
 //             signum(-divFairError_i) * (plainError_i / totalNegPlainErrors) * (TotalNegPerc / 2),
 //             with plainError_i = k_i / F and divFairError_i measured from the down/up thresholds
-//             (downThres, upperThres): robots above the upper one grow E_i, robots below the lower
-//             one shrink it, robots in between keep it (the Java implementation's rule).
+//             (downThres, upperThres): robots above the upper one grow E_i, every other robot
+//             shrinks it (the Python rule; the Java one keeps E_i of robots within the band:
+//             DarpOptions::shrink_in_band).
 //   C_i       connectivity correction for a robot whose cells are split: R_i the component
 //             holding its start, Q_i its other cells; C_i = dist(x, R_i) / max - dist(x, Q_i) / max
-//             scaled into [1 - cc, 1 + cc] (the implementation's CalcConnectedMultiplier over
-//             NormalizedEuclideanDistanceBinary; here multi-source geodesic BFS distances).
+//             over every tile of the grid, scaled into [1 - cc, 1 + cc] (CalcConnectedMultiplier
+//             over NormalizedEuclideanDistanceBinary: exact Euclidean distance transforms).
 //             C_i = 1 for a robot whose cells are connected.
 //   R         random factors uniform in [1 - rl, 1 + rl], fresh each iteration, from dodge::Rng
 //             seeded with Problem::seed.
 // Goal: every region connected and |k_i - f| < t for all i. The threshold t starts at 1 (the
 // rounding limit: every k_i is floor(f) or ceil(f)) and grows by one cell each time a round's
-// iteration budget passes without success; the budget halves each time (the implementation raises
-// termThr and halves MaxIter; DarpOptions::stall_iterations can end a round sooner). Each round starts again from E_i^0 and m_i = 1, as the Java
-// implementation's rounds do, so a round that wandered into a bad state does not hand it on. An
+// iteration budget passes without success; the budget halves each time (both implementations
+// raise termThr and halve MaxIter). The matrices carry on from round to round, as the Python
+// implementation's do (the Java one starts each round again from E_i^0: restart_rounds). An
 // assignment met in any round counts: when t grows to above the imbalance of the most balanced
-// connected assignment seen so far, that one is the answer. The very first assignment (geodesic
-// distances alone) is connected, so there always is one, and the run ends by t = F.
+// connected assignment seen so far, that one is the answer. Where no iteration had every region
+// connected, the geodesic variant's answer is returned (DarpResult::geodesic_fallback): its first
+// assignment is connected, so there always is one.
+// Why Euclidean: with geodesic distances for C_i our DARP stopped above the rounding limit on
+// about 1 in 9 49x49 terrains with 20 robots where the reference converged (README, "DARP").
 // Iterations allocate nothing: all buffers are set up once.
 
 #include <string_view>
@@ -40,12 +44,20 @@
 
 namespace dodge::plan {
 
+// Distances for E_i^0 and for the connectivity correction C_i.
+enum class DarpDistance {
+  kGeodesic,   // BFS steps over the free cells
+  kEuclidean,  // straight-line, through obstacles (the paper and the reference implementation)
+};
+
 struct DarpOptions {
   // Iterations of the first round (t = 1) before t grows by one cell; halved each round, never
-  // below 1, so a run takes at most about twice this many. The implementation's MaxIter is 80000;
-  // on 49x49 terrains with 8, 14 and 20 robots (seeds 1-35) no run reached a goal state after
-  // 19000 iterations of a round, so more mostly buys time. At least 1.
-  int max_iterations = 20000;
+  // below 1, so a run takes at most about twice this many. 0: automatic, the reference's MaxIter
+  // of 80000 where an iteration is cheap and less on large maps, so a run that never converges
+  // still ends in about a minute: 6e8 / (F * m) clamped to [20000, 80000] (80000 at 20x20 with up
+  // to 20 robots, 20000 at 49x49 with 14 or 20). Converged runs needed up to 73,110 iterations at
+  // 20x20 and 9,826 at 49x49 with 20 robots (README, "DARP"). Otherwise at least 1.
+  int max_iterations = 0;
   // When > 0, a round also ends after this many iterations in a row in which some region was
   // split. Not in the paper or the implementation; off by default. The runs that never balance
   // (about 1 in 8 with 20 robots above) spend their rounds that way, at about 3x the cost of an
@@ -58,13 +70,39 @@ struct DarpOptions {
   // rl: the random factors span [1 - rl, 1 + rl]; they break ties and cycles between two
   // assignments (the implementation's randomLevel, 1e-4). In [0, 1).
   double random_level = 1e-4;
+  DarpDistance start_distance = DarpDistance::kEuclidean;         // E_i^0
+  DarpDistance connectivity_distance = DarpDistance::kEuclidean;  // C_i
+  // Robots within the band of the fair share shrink E_i too (the Python implementation: every
+  // robot not above upperThres gets 1 - step); false: they keep it (the Java implementation).
+  // With 14 robots on the 100 49x49 terrains, keeping missed the rounding limit on one.
+  bool shrink_in_band = true;
+  // Each round starts again from E_i^0 (Java); false: the matrices carry on (Python). Starting
+  // again, Euclidean runs on some 20x20 terrains never again met a connected assignment.
+  bool restart_rounds = false;
+  // The Python implementation's goal and thresholds: counts without the start cells, termThr
+  // from 0 when (F - m) divides by m, |k - f| <= termThr, downThres and upperThres over all
+  // rows x cols tiles. false: counts with the starts, |k_i - f| < t from t = 1, thresholds over F.
+  bool reference_goal = false;
+  // When > 0, the rounds stop after this threshold (Python's dcells, 2) and the most balanced
+  // connected assignment seen is the answer; 0: the threshold grows until one is met.
+  int last_threshold = 0;
 };
+
+// The options of a named variant: "dodge" (DarpOptions{}), "reference" (the authors' Python
+// implementation: Euclidean distances, every robot not above the band shrinks, rounds carry on,
+// its goal and thresholds, 80000 iterations, dcells = 2) or "geodesic" (this project's DARP
+// before it used Euclidean distances). Throws dodge::UsageError naming `field` for another name.
+DarpOptions darpVariant(std::string_view name, std::string_view field);
 
 // What one run did, besides the partition: for reports, benchmarks and tests.
 struct DarpResult {
   Partition partition;
   int iterations = 0;       // assignments evaluated, over all rounds
   int threshold_cells = 0;  // the t that was met: |k_i - f| < t for every robot (1: rounding limit)
+  bool connected = true;    // false only inside the solver: no iteration had every region connected
+  // No iteration of the chosen variant had every region connected (Euclidean distances can keep
+  // a region split across a wall), so the answer is the geodesic variant's.
+  bool geodesic_fallback = false;
 };
 
 class DarpPlanner final : public Planner {
