@@ -481,9 +481,6 @@ DarpResult DarpSolver::run() {
     const double automatic = 6e8 / (static_cast<double>(f_) * m_);
     budget = static_cast<int>(std::clamp(automatic, 20000.0, 80000.0));
   }
-  // The first assignment, from geodesic distances alone, is connected (the cell before x on a
-  // shortest path from x's robot goes to the same robot), so best_worst_ < F after round one and
-  // the loop ends by t = F at the latest.
   auto answer = [&](const std::vector<int>& owner, double worst) {
     result.threshold_cells = static_cast<int>(std::floor(worst + 1e-9)) + 1;
     result.partition = partition(owner);
@@ -515,8 +512,9 @@ DarpResult DarpSolver::run() {
       if (result.iterations % kRescalePeriod == 0) rescale();
     }
   }
-  // With geodesic distances only after the last threshold: round one records the connected first
-  // assignment, so best_worst_ < F. Euclidean ones can keep a region split in every iteration.
+  // Reached with geodesic distances only after the last threshold: their first assignment is
+  // connected (the cell before x on a shortest path from x's robot goes to the same robot), so
+  // best_worst_ < F. Euclidean ones can keep a region split in every iteration.
   if (best_worst_ < kInf) return answer(best_owner_, best_worst_);
   result.connected = false;
   return result;
