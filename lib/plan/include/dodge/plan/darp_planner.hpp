@@ -59,8 +59,9 @@ struct DarpOptions {
   // 20x20 and 9,826 at 49x49 with 20 robots (README, "DARP"). Otherwise at least 1.
   int max_iterations = 0;
   // When > 0, a round also ends after this many iterations in a row in which some region was
-  // split. Not in the paper or the implementation; off by default. The runs that never balance
-  // (about 1 in 8 with 20 robots above) spend their rounds that way, at about 3x the cost of an
+  // split. Not in the paper or the implementation; off by default. Measured with geodesic
+  // distances, before issue 19: the runs that never balanced (about 1 in 8 with 20 robots on
+  // 49x49) spent their rounds that way, at about 3x the cost of an
   // iteration with connected regions, so 3000 makes them about 3x faster; but 2 of 35 runs with
   // 14 robots that recovered after 7700 and 12700 such iterations then ended one cell worse.
   int stall_iterations = 0;
@@ -74,7 +75,8 @@ struct DarpOptions {
   DarpDistance connectivity_distance = DarpDistance::kEuclidean;  // C_i
   // Robots within the band of the fair share shrink E_i too (the Python implementation: every
   // robot not above upperThres gets 1 - step); false: they keep it (the Java implementation).
-  // With 14 robots on the 100 49x49 terrains, keeping missed the rounding limit on one.
+  // On the 100 49x49 terrains keeping missed the rounding limit on one more terrain with 14
+  // robots and one more with 20.
   bool shrink_in_band = true;
   // Each round starts again from E_i^0 (Java); false: the matrices carry on (Python). Starting
   // again, Euclidean runs on some 20x20 terrains never again met a connected assignment.
