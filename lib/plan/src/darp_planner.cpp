@@ -42,7 +42,7 @@ class DarpSolver {
   void correctFairShares(int threshold);
   void correctConnectivity(int robot);
   void correctConnectivityEuclidean(int robot, int home);
-  bool isGoal(int threshold) const;
+  bool meets(double worst, int threshold) const;
   struct Affine {
     double gain;
     double offset;
@@ -87,7 +87,6 @@ class DarpSolver {
   std::vector<double> edt_f_;    // scratch: one row or column
   std::vector<double> edt_z_;
   std::vector<int> edt_v_;
-  double ref_fair_ = 0.0;        // (F - m) / m, the Python implementation's DesireableAssign
   int first_threshold_ = 1;
 
   std::vector<int> best_owner_;  // the most balanced connected assignment seen
@@ -151,7 +150,6 @@ DarpSolver::DarpSolver(const Problem& problem, const DarpOptions& options)
     edt_z_.resize(side + 1);
     edt_v_.resize(side);
   }
-  ref_fair_ = static_cast<double>(f_ - m_) / m_;
   if (options_.reference_goal) first_threshold_ = (f_ - m_) % m_ == 0 ? 0 : 1;
 
   eval_.resize(f * m);
@@ -438,9 +436,9 @@ std::optional<DarpSolver::Affine> DarpSolver::multiplierScale(const std::vector<
   return Affine{gain, 1.0 - cc - lo * gain};
 }
 
-bool DarpSolver::isGoal(int threshold) const {
-  // worst_ = max |k_i - f| = max |(k_i - 1) - (F - m) / m|: the same measure with or without starts.
-  return options_.reference_goal ? worst_ <= threshold + 1e-9 : worst_ < threshold;
+bool DarpSolver::meets(double worst, int threshold) const {
+  // worst = max |k_i - f| = max |(k_i - 1) - (F - m) / m|: the same measure with or without starts.
+  return options_.reference_goal ? worst <= threshold + 1e-9 : worst < threshold;
 }
 
 // Moves each column's magnitude into m_i and keeps the m_i near 1, by powers of two only, so every
@@ -487,8 +485,7 @@ DarpResult DarpSolver::run() {
     return result;
   };
   for (int threshold = first_threshold_; threshold <= f_ + 1; ++threshold, budget = std::max(1, budget / 2)) {
-    const bool best_meets = options_.reference_goal ? best_worst_ <= threshold + 1e-9 : best_worst_ < threshold;
-    if (best_meets) return answer(best_owner_, best_worst_);
+    if (meets(best_worst_, threshold)) return answer(best_owner_, best_worst_);
     if (options_.last_threshold > 0 && threshold > options_.last_threshold) break;
     if (threshold == first_threshold_ || options_.restart_rounds) restart();
     int split_streak = 0;  // iterations in a row whose regions were not all connected
@@ -498,7 +495,7 @@ DarpResult DarpSolver::run() {
       split_streak = split_ > 0 ? split_streak + 1 : 0;
       if (options_.stall_iterations > 0 && split_streak >= options_.stall_iterations) break;
       if (split_ == 0) {
-        if (isGoal(threshold)) return answer(owner_, worst_);
+        if (meets(worst_, threshold)) return answer(owner_, worst_);
         if (worst_ < best_worst_) {
           best_worst_ = worst_;
           best_owner_ = owner_;  // same size: no allocation
