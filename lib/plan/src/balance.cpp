@@ -30,6 +30,24 @@ class Balancer {
         ++holders_[static_cast<std::size_t>(c)];
       }
     }
+    // Holder counts never change here (only cells held once move), so a shared cell's holders
+    // are fixed and a cell held once has one owner, updated by move().
+    owner_.assign(n_, kNone);
+    shared_start_.assign(n_ + 1, 0);
+    for (std::size_t c = 0; c < n_; ++c) shared_start_[c + 1] = shared_start_[c] + (holders_[c] > 1 ? holders_[c] : 0);
+    shared_.resize(shared_start_[n_]);
+    std::vector<std::size_t> fill(shared_start_.begin(), shared_start_.end() - 1);
+    for (std::size_t r = 0; r < subareas_.size(); ++r) {
+      for (const map::CellId c : subareas_[r].cells) {
+        const auto cc = static_cast<std::size_t>(c);
+        if (holders_[cc] == 1) {
+          owner_[cc] = r;
+        } else {
+          shared_[fill[cc]++] = r;
+        }
+      }
+    }
+    dirty_.assign(subareas_.size(), 1);
   }
 
   // One step: the largest subarea that can gives a border cell to the nearest subarea (in the
@@ -38,16 +56,7 @@ class Balancer {
   bool step() {
     const std::size_t m = subareas_.size();
     for (std::size_t r = 0; r < m; ++r) refreshCuts(r);
-    can_.assign(m * m, 0);
-    for (std::size_t x = 0; x < m; ++x) {
-      for (const map::CellId c : subareas_[x].cells) {
-        if (!movable(x, c)) continue;
-        for (const map::CellId nb : graph_.neighbours(c)) {
-          if (nb == map::kNoCell || holders(nb) == 0) continue;
-          for (std::size_t y = 0; y < m; ++y) can_[x * m + y] |= (y != x && holds(y, nb)) ? 1 : 0;
-        }
-      }
-    }
+    updateCan();
     std::iota(order_.begin(), order_.end(), std::size_t{0});
     std::stable_sort(order_.begin(), order_.end(), [&](std::size_t x, std::size_t y) { return size(x) > size(y); });
     const std::size_t smallest = size(order_.back());
@@ -126,6 +135,54 @@ class Balancer {
 
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
+  // The robots holding cell c, in ascending order for a shared cell.
+  template <typename F>
+  void forHolders(map::CellId c, F&& f) const {
+    const auto cc = static_cast<std::size_t>(c);
+    if (holders_[cc] == 1) {
+      f(owner_[cc]);
+      return;
+    }
+    for (std::size_t i = shared_start_[cc]; i < shared_start_[cc + 1]; ++i) f(shared_[i]);
+  }
+
+  // can_[x * m + y]: x has a movable cell next to a cell of y. Only the rows and columns of
+  // subareas that changed since the last call (dirty_) can differ, so only those are rebuilt:
+  // a row from x's own cells, a column from the cells next to y's.
+  void updateCan() {
+    const std::size_t m = subareas_.size();
+    if (can_.size() != m * m) can_.assign(m * m, 0);
+    for (std::size_t d = 0; d < m; ++d) {
+      if (!dirty_[d]) continue;
+      for (std::size_t x = 0; x < m; ++x) can_[x * m + d] = 0;
+      std::fill(can_.begin() + static_cast<std::ptrdiff_t>(d * m), can_.begin() + static_cast<std::ptrdiff_t>((d + 1) * m), 0);
+    }
+    for (std::size_t x = 0; x < m; ++x) {
+      if (!dirty_[x]) continue;
+      for (const map::CellId c : subareas_[x].cells) {
+        if (!movable(x, c)) continue;
+        for (const map::CellId nb : graph_.neighbours(c)) {
+          if (nb == map::kNoCell || holders(nb) == 0) continue;
+          forHolders(nb, [&](std::size_t y) {
+            if (y != x) can_[x * m + y] = 1;
+          });
+        }
+      }
+    }
+    for (std::size_t y = 0; y < m; ++y) {
+      if (!dirty_[y]) continue;
+      for (const map::CellId u : subareas_[y].cells) {
+        for (const map::CellId c : graph_.neighbours(u)) {
+          if (c == map::kNoCell || holders(c) == 0) continue;
+          forHolders(c, [&](std::size_t x) {
+            if (x != y && !dirty_[x] && movable(x, c)) can_[x * m + y] = 1;
+          });
+        }
+      }
+    }
+    std::fill(dirty_.begin(), dirty_.end(), std::uint8_t{0});
+  }
+
   std::size_t size(std::size_t r) const { return subareas_[r].cells.size(); }
   bool holds(std::size_t r, map::CellId c) const { return held_[r * n_ + static_cast<std::size_t>(c)] != 0; }
   int holders(map::CellId c) const { return holders_[static_cast<std::size_t>(c)]; }
@@ -167,7 +224,9 @@ class Balancer {
     take.insert(std::lower_bound(take.begin(), take.end(), c), c);
     held_[from * n_ + static_cast<std::size_t>(c)] = 0;
     held_[to * n_ + static_cast<std::size_t>(c)] = 1;
+    owner_[static_cast<std::size_t>(c)] = to;
     fresh_[from] = fresh_[to] = 0;
+    dirty_[from] = dirty_[to] = 1;
     ++moved_;
   }
 
@@ -182,6 +241,10 @@ class Balancer {
   detail::CutCells cuts_;
   std::vector<std::size_t> order_;
   std::vector<std::uint8_t> can_;  // can_[x * m + y]: x has a movable cell next to y
+  std::vector<std::size_t> owner_;         // per cell held once: its holder
+  std::vector<std::size_t> shared_start_;  // per cell: where its holders start in shared_ (cells held twice or more)
+  std::vector<std::size_t> shared_;
+  std::vector<std::uint8_t> dirty_;        // per robot: changed since can_ was last brought up to date
   std::vector<std::size_t> from_, layer_, next_, chain_;
   std::vector<std::tuple<std::size_t, std::size_t, map::CellId>> done_;  // (from, to, cell) this chain
   int moved_ = 0;
