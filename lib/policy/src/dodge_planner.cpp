@@ -15,24 +15,59 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
   if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
 }
 
-plan::Partition DodgePlanner::plan(const plan::Problem& problem) const {
-  // CoverageEnv's constructor runs validateProblem (the rest of the checks) on the grid.
+int DodgePlanner::blockSize(const plan::Problem& problem) const {
+  if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
+  plan::validateProblem(problem);
+  return plan::chooseBlockSize(*problem.grid, options_.block);
+}
+
+DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
+                                              const std::function<void(int, int)>& progress) const {
   if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
   const int m = static_cast<int>(problem.starts.size());
   if (m > policy_.config.max_robots) {
     throw PlanningError("plan: robots: the policy " + policy_.source + " handles at most " +
                         std::to_string(policy_.config.max_robots) + " robots (C_l), found " + std::to_string(m));
   }
+  Detail out;
+  out.block = blockSize(problem);
+  const plan::BlockGrid blocks(*problem.grid, out.block);
+  // Block size 1 plans on the grid itself, exactly as the cell-level planner always has.
+  const map::CellGrid& grid = out.block == 1 ? *problem.grid : blocks.coarse();
+  std::vector<map::CellId> starts = out.block == 1 ? problem.starts : blocks.blocksOf(problem.starts);
   std::vector<int> ids(static_cast<std::size_t>(m));
   std::iota(ids.begin(), ids.end(), 0);
-  CoverageEnv env(*problem.grid, problem.starts, ids, policy_.config.envConfig(false));
+  EnvConfig env_config = policy_.config.envConfig(false);
+  env_config.shared_starts = out.block > 1;
+  CoverageEnv env(grid, std::move(starts), ids, env_config);
   EpisodeRunner<float> runner(policy_.config);
   runner.net().setThreads(options_.threads);
   Rng rng(problem.seed);
-  runner.play(policy_.params, env, options_.sample ? Decoding::kSample : Decoding::kGreedy, &rng, false);
-  plan::Partition partition = env.partition();
-  plan::runPostPass(*problem.grid, problem.starts, partition, options_.post_pass);
-  return partition;
+  std::function<void(const CoverageEnv&)> after;
+  if (progress) after = [&](const CoverageEnv& e) { progress(e.uncovered(), e.grid().freeCount()); };
+  runner.play(policy_.params, env, options_.sample ? Decoding::kSample : Decoding::kGreedy, &rng, false, after);
+  out.coarse = env.partition();
+  if (out.block == 1) {
+    out.chosen = out.coarse;
+  } else {
+    plan::Projection projected = plan::projectBlocks(blocks, problem.starts, out.coarse);
+    out.chosen = std::move(projected.partition);
+    out.handed_over = projected.handed_over;
+  }
+  out.partition = out.chosen;
+  out.post = plan::runPostPass(*problem.grid, problem.starts, out.partition, options_.post_pass);
+  return out;
+}
+
+plan::Partition DodgePlanner::plan(const plan::Problem& problem) const { return planDetail(problem).partition; }
+
+int parseBlockSize(const std::string& text, const std::string& field) {
+  if (text == "auto") return 0;
+  const auto v = detail::parseNumber(text);
+  if (!v || *v < 1 || *v > 4096 || *v != static_cast<double>(static_cast<int>(*v))) {
+    throw UsageError(field + ": expected auto or a whole number of cells in [1, 4096], found '" + text + "'");
+  }
+  return static_cast<int>(*v);
 }
 
 void registerDodgePlanner(plan::PlannerRegistry& registry) {
@@ -54,6 +89,11 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        Kind::kText,
        "yes|no",
        {"heuristic guidance also on candidates another robot holds", "(default: the policy file's; format 1 files: yes)"}},
+      {"block",
+       Kind::kText,
+       "auto|N",
+       {"plan on blocks of N x N cells, projected onto cells after", "(default auto: the smallest N with at most " +
+        std::to_string(plan::kAutoBlockNodes) + " blocks;", "1: cell level)"}},
       {"no-balance",
        Kind::kSwitch,
        "",
@@ -72,6 +112,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
       if (!v || *v < 0.0 || *v > 1.0) throw UsageError("gamma: expected a number in [0, 1], found '" + *g + "'");
       o.gamma = *v;
     }
+    if (const auto b = values.text("block")) o.block = parseBlockSize(*b, "block");
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");
       o.guide_held = *h == "yes";

@@ -12,7 +12,14 @@ namespace dodge::policy {
 CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> starts, std::vector<int> ids,
                          EnvConfig config)
     : grid_(&grid), graph_(grid), config_(config), starts_(std::move(starts)), ids_(std::move(ids)) {
-  plan::validateProblem({&grid, starts_, 1});
+  if (config_.shared_starts) {
+    std::vector<map::CellId> distinct = starts_;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    plan::validateProblem({&grid, std::move(distinct), 1});
+  } else {
+    plan::validateProblem({&grid, starts_, 1});
+  }
   if (ids_.size() != starts_.size()) {
     throw PlanningError("environment: " + std::to_string(starts_.size()) + " starts but " + std::to_string(ids_.size()) + " ids");
   }

@@ -28,7 +28,8 @@ void EpisodeRunner<T>::feed(const PolicyParams<T>& params, RobotChain& chain, co
 }
 
 template <typename T>
-void EpisodeRunner<T>::play(const PolicyParams<T>& params, CoverageEnv& env, Decoding decoding, Rng* rng, bool record) {
+void EpisodeRunner<T>::play(const PolicyParams<T>& params, CoverageEnv& env, Decoding decoding, Rng* rng, bool record,
+                            const std::function<void(const CoverageEnv&)>& after_step) {
   if (decoding == Decoding::kSample && rng == nullptr) throw std::invalid_argument("play: sampling needs an rng");
   const int m = env.robots();
   chains_.resize(static_cast<std::size_t>(m));
@@ -62,6 +63,7 @@ void EpisodeRunner<T>::play(const PolicyParams<T>& params, CoverageEnv& env, Dec
     forced.record(lazy);
     env.step(node);
     feed(params, chain, env, robot, node);
+    if (after_step) after_step(env);
   }
 }
 

@@ -7,6 +7,7 @@
 #include "dodge/core/error.hpp"
 #include "dodge/map/cell_graph.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/plan/blocks.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "untrained_policy.hpp"
 
@@ -98,6 +99,79 @@ TEST(DodgePlanner, BalancesTheSubareasUnlessAskedNotTo) {
   }
   EXPECT_LT(balanced_max, trimmed_max);
   std::filesystem::remove(path);
+}
+
+// --block 1 is the cell-level planner: the policy's episode on the grid itself, then the
+// post-passes, exactly as before blocks existed.
+TEST(DodgePlanner, BlockOneIsTheCellLevelPlanner) {
+  const auto path = untrainedPolicy();
+  DodgeOptions o{path, false};
+  o.block = 1;
+  const DodgePlanner planner(o);
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const map::Terrain t = map::generateTerrain({12, 11, seed, 4});
+    const Problem problem{&t.grid, t.starts, seed};
+    const LoadedPolicy& loaded = planner.policy();
+    CoverageEnv env(t.grid, t.starts, {0, 1, 2, 3}, loaded.config.envConfig(false));
+    EpisodeRunner<float> runner(loaded.config);
+    Rng rng(seed);
+    runner.play(loaded.params, env, Decoding::kGreedy, &rng, false);
+    Partition expected = env.partition();
+    plan::runPostPass(t.grid, t.starts, expected, {});
+    const DodgePlanner::Detail d = planner.planDetail(problem);
+    EXPECT_EQ(d.block, 1);
+    ASSERT_EQ(d.partition.subareas.size(), expected.subareas.size());
+    for (std::size_t k = 0; k < expected.subareas.size(); ++k) EXPECT_EQ(d.partition.subareas[k].cells, expected.subareas[k].cells);
+  }
+  std::filesystem::remove(path);
+}
+
+// On blocks the plan still covers everything with connected subareas holding their starts, also
+// where two robots start in one block; the policy's episode ran on the coarse grid.
+TEST(DodgePlanner, BlocksCoverEverythingWithConnectedSubareas) {
+  const auto path = untrainedPolicy();
+  int shared = 0;
+  for (const int b : {2, 3}) {
+    DodgeOptions o{path, false};
+    o.block = b;
+    const DodgePlanner planner(o);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const map::Terrain t = map::generateTerrain({18, 17, seed, 6, 0.2});
+      const DodgePlanner::Detail d = planner.planDetail({&t.grid, t.starts, seed});
+      EXPECT_EQ(d.block, b);
+      const plan::BlockGrid blocks(t.grid, b);
+      std::vector<map::CellId> coarse_starts = blocks.blocksOf(t.starts);
+      for (std::size_t k = 0; k < t.starts.size(); ++k) {
+        EXPECT_TRUE(std::binary_search(d.coarse.subareas[k].cells.begin(), d.coarse.subareas[k].cells.end(), coarse_starts[k]));
+      }
+      std::sort(coarse_starts.begin(), coarse_starts.end());
+      shared += static_cast<int>(std::adjacent_find(coarse_starts.begin(), coarse_starts.end()) != coarse_starts.end());
+      const map::CellGraph graph(t.grid);
+      for (const Partition* p : {&d.chosen, &d.partition}) {
+        EXPECT_TRUE(computeMetrics(t.grid, *p).full_coverage) << "block " << b << " seed " << seed;
+        for (std::size_t k = 0; k < p->subareas.size(); ++k) {
+          EXPECT_TRUE(std::binary_search(p->subareas[k].cells.begin(), p->subareas[k].cells.end(), t.starts[k]));
+          EXPECT_TRUE(graph.isConnected(p->subareas[k].cells)) << "block " << b << " seed " << seed << " robot " << k;
+        }
+      }
+      EXPECT_LE(computeMetrics(t.grid, d.partition).overlap_cells, computeMetrics(t.grid, d.chosen).overlap_cells);
+    }
+  }
+  EXPECT_GT(shared, 0);  // some terrain has two robots in one block
+  std::filesystem::remove(path);
+}
+
+TEST(DodgePlanner, BlockSizesAreChecked) {
+  EXPECT_EQ(parseBlockSize("auto", "block"), 0);
+  EXPECT_EQ(parseBlockSize("4", "block"), 4);
+  for (const char* bad : {"0", "-2", "2.5", "x", "5000"}) {
+    try {
+      parseBlockSize(bad, "planning.block");
+      FAIL() << bad;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("planning.block: expected auto or a whole number"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(DodgePlanner, RefusesMoreRobotsThanThePolicyHandles) {

@@ -179,5 +179,20 @@ TEST(CoverageEnv, RejectsIdsOutsideCapacity) {
   EXPECT_THROW(CoverageEnv(s.grid, {0, 11}, {2, 2}, EnvConfig{}), PlanningError);
 }
 
+// A coarse grid's block can hold two starts: with shared_starts both robots hold it from the
+// start and it counts as overlap; without, it is refused as before.
+TEST(CoverageEnv, SharedStartsAreHeldByBothWhenAllowed) {
+  const Small s;
+  EXPECT_THROW(CoverageEnv(s.grid, {0, 0}, {0, 1}, EnvConfig{}), PlanningError);
+  EnvConfig shared;
+  shared.shared_starts = true;
+  const CoverageEnv env(s.grid, {0, 0}, {0, 1}, shared);
+  EXPECT_TRUE(env.holds(0, 0));
+  EXPECT_TRUE(env.holds(1, 0));
+  EXPECT_EQ(env.holders(0), 2);
+  EXPECT_EQ(env.overlap(), 1);
+  EXPECT_EQ(env.uncovered(), s.grid.freeCount() - 1);
+}
+
 }  // namespace
 }  // namespace dodge::policy

@@ -8,10 +8,12 @@
 // the shared choices; here one process plays all of them, which gives the same plan.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include "dodge/plan/balance.hpp"
+#include "dodge/plan/blocks.hpp"
 #include "dodge/plan/planner.hpp"
 #include "dodge/plan/registry.hpp"
 #include "dodge/policy/episode.hpp"
@@ -28,6 +30,9 @@ struct DodgeOptions {
   // trained with the file's values): gamma of eq. (10), and whether held candidates are guided.
   std::optional<double> gamma = std::nullopt;
   std::optional<bool> guide_held = std::nullopt;
+  // Block size of the coarse grid the policy plans on (plan/blocks.hpp): 0 picks it from the map
+  // (autoBlockSize), 1 is the cell-level planner.
+  int block = 0;
 };
 
 class DodgePlanner final : public plan::Planner {
@@ -42,6 +47,20 @@ class DodgePlanner final : public plan::Planner {
   // options.post_pass says.
   plan::Partition plan(const plan::Problem& problem) const override;
 
+  // What plan() does, with what the policy chose before the post-passes.
+  struct Detail {
+    int block = 1;                 // the block size used (chooseBlockSize)
+    plan::Partition coarse;        // the policy's subareas on the coarse grid (cells when block is 1)
+    plan::Partition chosen;        // projected onto cells (plan/blocks.hpp), before the post-passes
+    int handed_over = 0;           // cells the projection gave to a neighbour
+    plan::PostPassResult post;     // what the post-passes did
+    plan::Partition partition;     // the result, as plan() returns it
+  };
+  // `progress`, when given, is called after each decision with the free cells (of the grid the
+  // policy plans on) still uncovered and their total.
+  Detail planDetail(const plan::Problem& problem, const std::function<void(int uncovered, int total)>& progress = {}) const;
+  int blockSize(const plan::Problem& problem) const;
+
   const LoadedPolicy& policy() const { return policy_; }
 
  private:
@@ -49,8 +68,11 @@ class DodgePlanner final : public plan::Planner {
   LoadedPolicy policy_;
 };
 
+// "auto" -> 0, "N" -> N for N in [1, 4096]; else UsageError naming `field`.
+int parseBlockSize(const std::string& text, const std::string& field);
+
 // Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance,
-// gamma G, guide-held yes|no.
+// gamma G, guide-held yes|no, block auto|N.
 void registerDodgePlanner(plan::PlannerRegistry& registry);
 
 }  // namespace dodge::policy

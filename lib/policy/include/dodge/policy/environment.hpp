@@ -34,6 +34,9 @@ struct EnvConfig {
   // Training stops after the horizon N = ceil((coverable - initial cells) / m) rounds;
   // deployment stops at full coverage.
   bool training_horizon = false;
+  // Robots may start on one node (a coarse grid's block holding two starts, plan/blocks.hpp):
+  // each holds it from the start, and the shared node counts as overlap.
+  bool shared_starts = false;
 };
 
 inline constexpr int kPositionFeatures = 3;  // x, y, w

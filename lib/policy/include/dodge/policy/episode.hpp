@@ -6,6 +6,7 @@
 // each robot's LSTM chain: decision t's query is the cell state after t + 1 LSTM steps (the
 // start node first, then each chosen node, or zeros for the lazy node).
 
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -24,8 +25,9 @@ class EpisodeRunner {
   // Plays `env` to its end. kSample draws each action from the policy with `rng`; kGreedy takes
   // the most probable one (ties to the lowest action). With `record`, keeps what gradient()
   // needs. In deployment (no horizon) the ForcedExpansion rule applies, so an episode always
-  // ends.
-  void play(const PolicyParams<T>& params, CoverageEnv& env, Decoding decoding, Rng* rng, bool record);
+  // ends. `after_step`, when given, sees the environment after each decision (progress reports).
+  void play(const PolicyParams<T>& params, CoverageEnv& env, Decoding decoding, Rng* rng, bool record,
+            const std::function<void(const CoverageEnv&)>& after_step = {});
 
   // Adds to `grad` the gradient of  L = sum_r coef[r] * sum_t -log pi(a_rt)  over the recorded
   // decisions (REINFORCE with coef[r] = R - b for the robots that learn, 0 for the others).
