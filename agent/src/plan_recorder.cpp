@@ -3,17 +3,13 @@
 #include <utility>
 #include <vector>
 
-#include "dodge/plan/balance.hpp"
 
 namespace dodge::agent {
 
 bool PlanRecorder::recordIfPlanned(const Protocol& protocol, FleetLedger& ledger) {
   if (protocol.state() != ProtocolState::planned) return false;
   if (protocol.epoch() < next_epoch_) return false;
-  const policy::CoverageEnv& replica = protocol.replica();
-  plan::Partition partition = replica.partition();
-  plan::runPostPass(replica.grid(), protocol.problem().starts, partition,
-                    mission_->planning.post_pass);
+  plan::Partition partition = epochPartition(protocol.problem(), protocol.replica(), mission_->planning.post_pass);
   std::vector<std::vector<map::CellId>> subareas;
   for (auto& s : partition.subareas) subareas.push_back(std::move(s.cells));
   ledger.recordPlan(protocol.problem(), subareas);

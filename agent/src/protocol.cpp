@@ -44,14 +44,7 @@ std::uint64_t replicaDigest(const policy::CoverageEnv& env) {
 }
 
 policy::CoverageEnv missionReplica(const config::Mission& mission, policy::EnvConfig config) {
-  config.training_horizon = false;
-  std::vector<map::CellId> starts;
-  std::vector<int> ids;
-  for (const auto& robot : mission.robots) {
-    starts.push_back(mission.grid.id(robot.cell));
-    ids.push_back(robot.id);
-  }
-  return policy::CoverageEnv(mission.grid, std::move(starts), std::move(ids), config);
+  return epochReplica(missionProblem(mission), config);
 }
 
 namespace {
@@ -84,7 +77,7 @@ Protocol::Protocol(const config::Mission& mission, std::uint64_t mission_hash, i
 }
 
 void Protocol::resetEpoch() {
-  env_ = std::make_unique<policy::CoverageEnv>(*problem_.grid, problem_.starts, problem_.ids, config_);
+  env_ = std::make_unique<policy::CoverageEnv>(epochReplica(problem_, config_));
   for (std::size_t k = 0; k < problem_.claims.size(); ++k) {
     for (const map::CellId c : problem_.claims[k]) env_->claim(static_cast<int>(k), c);
   }
@@ -113,7 +106,7 @@ void Protocol::startEpoch(EpochProblem problem, const ChooserFactory& make_choos
   }
   state_ = ProtocolState::planning;
   log("epoch " + std::to_string(epoch_) + ": " + std::to_string(problem_.ids.size()) + " robots re-plan " +
-      std::to_string(env_->grid().freeCount()) + " cells" + (my_index_ >= 0 ? "" : "; this robot is not one of them"));
+      std::to_string(problem_.grid->freeCount()) + " cells" + (problem_.block > 1 ? " on " + std::to_string(problem_.block) + "x" + std::to_string(problem_.block) + " blocks" : std::string()) + (my_index_ >= 0 ? "" : "; this robot is not one of them"));
   // Choices and digests of this epoch that came early.
   std::vector<NodeChoice> choices;
   std::vector<ReplicaDigest> digests;

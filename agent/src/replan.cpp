@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dodge/map/cell_graph.hpp"
+#include "dodge/plan/balance.hpp"
 
 namespace dodge::agent {
 
@@ -33,7 +34,27 @@ EpochProblem missionProblem(const config::Mission& mission) {
     p.starts.push_back(mission.grid.id(r.cell));
   }
   p.claims.resize(p.ids.size());
+  setBlocks(p, config::blockSize(mission));
   return p;
+}
+
+void setBlocks(EpochProblem& problem, int block) {
+  problem.block = block;
+  problem.blocks = block > 1 ? std::make_shared<const plan::BlockGrid>(*problem.grid, block) : nullptr;
+}
+
+policy::CoverageEnv epochReplica(const EpochProblem& problem, policy::EnvConfig config) {
+  config.training_horizon = false;
+  if (!problem.blocks) return policy::CoverageEnv(problem.grid, problem.starts, problem.ids, config);
+  config.shared_starts = true;  // robots near each other may start in one block
+  return policy::CoverageEnv(problem.blocks->coarseShared(), problem.blocks->blocksOf(problem.starts), problem.ids, config);
+}
+
+plan::Partition epochPartition(const EpochProblem& problem, const policy::CoverageEnv& replica, const plan::PostPass& pass) {
+  plan::Partition partition = replica.partition();
+  if (problem.blocks) partition = plan::projectBlocks(*problem.blocks, problem.starts, partition).partition;
+  plan::runPostPass(*problem.grid, problem.starts, partition, pass);
+  return partition;
 }
 
 FleetLedger::FleetLedger(const config::Mission& mission)
@@ -233,6 +254,9 @@ EpochProblem FleetLedger::applyCommit(const ReplanCommit& commit, const EpochPro
     keepChoices(commit, dead, latest, latest_log, next);
   }
   next.grid = regionGrid(std::move(region), next.starts);
+  // The kept choices of a planning re-plan are blocks of the latest epoch's size; the grid only
+  // grew, so they are still free blocks.
+  setBlocks(next, commit.execution ? config::blockSize(*mission_) : latest.block);
   return next;
 }
 

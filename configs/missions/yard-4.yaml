@@ -39,6 +39,8 @@ planning:
                       # stay connected without it; true: subareas as the policy chose them
   balance: true       # true: border cells move from larger to smaller neighbouring subareas
                       # until the sizes are even; false: the sizes the policy chose
+  block: auto         # the policy plans on blocks of N x N cells (auto: the smallest N with at
+                      # most 400 blocks; 1: cell level); the plan is then projected onto cells
 
 timing:
   heartbeat_period_ms: 100   # an integer in 10..10000

@@ -244,10 +244,12 @@ bool waitForLine(ChildProcess& process, const std::string& text, std::chrono::mi
   return false;
 }
 
-dodge::config::Mission drillMission(const std::string& name, dodge::config::ReplanParticipants who, double speed) {
+dodge::config::Mission drillMission(const std::string& name, dodge::config::ReplanParticipants who, double speed,
+                                    int block) {
   dodge::config::Mission m = testMission(name, 20, speed);
   m.timing.dead_after_ms = 600;
   m.replan.participants = who;
+  m.planning.block = block;
   return m;
 }
 
@@ -267,8 +269,9 @@ struct Drill {
   ChildProcess* monitor = nullptr;
   std::vector<ChildProcess*> agents;
   dodge::config::Mission mission;
-  Drill(const std::string& name, dodge::config::ReplanParticipants who, double speed)
-      : mission(drillMission(name, who, speed)) {
+  // block: planning.block (0: auto).
+  Drill(const std::string& name, dodge::config::ReplanParticipants who, double speed, int block = 0)
+      : mission(drillMission(name, who, speed, block)) {
     fleet.withoutSharedMemory();
     const std::string file = fleet.write(name, mission);
     monitor = &fleet.monitor(file, 50);
@@ -307,9 +310,10 @@ struct Drill {
 };
 
 TEST(Drill, OneOfFourKilledDuringPlanning) {
-  Drill d("yard-4.yaml", dodge::config::ReplanParticipants::all, 400);
+  // At cell level (block 1) the yard takes a few seconds to plan; on blocks it would be done.
+  Drill d("yard-4.yaml", dodge::config::ReplanParticipants::all, 400, 1);
   ASSERT_TRUE(waitForLine(*d.agents[2], "heard: planning", 20s)) << d.fleet.logs();
-  std::this_thread::sleep_for(800ms);  // the yard takes a few seconds to plan
+  std::this_thread::sleep_for(800ms);
   ASSERT_EQ(d.agents[2]->output().find("planned in"), std::string::npos) << "planning ended too soon for the drill";
   d.agents[2]->signal(SIGKILL);
   d.expectSurvived({2}, 128 + SIGKILL);
@@ -326,11 +330,14 @@ TEST(Drill, OneOfEightKilledWhileDrivingNeighboursReplan) {
   EXPECT_LT(report["replans"][0]["participants"].size(), 7U) << "neighbours only, not every survivor";
 }
 
-TEST(Drill, OneOfEightKilledWhileDrivingAllSurvivorsReplan) {
-  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 40);
+// On 2 x 2 blocks: the first plan and the re-plan both go over the wire as block choices.
+TEST(Drill, OneOfEightKilledWhileDrivingAllSurvivorsReplanOnBlocks) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 40, 2);
   ASSERT_TRUE(waitAlongRoute(*d.agents[2], 0.4, 40)) << d.fleet.logs();
   d.agents[2]->signal(SIGKILL);
   d.expectSurvived({2}, 128 + SIGKILL);
+  EXPECT_NE(d.fleet.logs().find("robots re-plan"), std::string::npos);
+  EXPECT_NE(d.fleet.logs().find("on 2x2 blocks"), std::string::npos) << d.fleet.logs();
   const nlohmann::json report = d.fleet.report();
   ASSERT_FALSE(report["replans"].empty());
   EXPECT_EQ(report["replans"][0]["participants"].size(), 7U);

@@ -19,6 +19,7 @@
 #include "dodge/core/yaml_support.hpp"
 #include "dodge/core/error.hpp"
 #include "dodge/core/hash.hpp"
+#include "dodge/plan/blocks.hpp"
 #include "dodge/core/paths.hpp"
 
 namespace dodge::config {
@@ -43,7 +44,7 @@ constexpr std::array<KeySpec, 7> kMissionKeys{{
     {"map", "a map with exactly one of file, terrain"},
     {"robots", "a list of robots, each {id, start}"},
     {"policy", "a policy file name"},
-    {"planning", "a map with keys lookahead, gamma, greedy, seed, keep_overlap, balance"},
+    {"planning", "a map with keys lookahead, gamma, greedy, seed, keep_overlap, balance, block"},
     {"timing", "a map with keys heartbeat_period_ms, dead_after_ms, start_timeout_s"},
     {"execution", "a map with keys speed_cells_per_s"},
     {"replan", "a map with keys participants"},
@@ -65,13 +66,14 @@ constexpr std::array<KeySpec, 2> kStartKeys{{
     {"cell", "a list of 2 integers [row, col]"},
     {"pose", "a list of 2 numbers [x, y] (world metres)"},
 }};
-constexpr std::array<KeySpec, 6> kPlanningKeys{{
+constexpr std::array<KeySpec, 7> kPlanningKeys{{
     {"lookahead", "an integer in 0..10"},
     {"gamma", "a number in [0, 1]"},
     {"greedy", "true or false"},
     {"seed", "a non-negative integer"},
     {"keep_overlap", "true or false"},
     {"balance", "true or false"},
+    {"block", "auto or an integer in 1..4096 (cells)"},
 }};
 constexpr std::array<KeySpec, 3> kTimingKeys{{
     {"heartbeat_period_ms", "an integer in 10..10000 (milliseconds)"},
@@ -237,6 +239,11 @@ PlanningOptions readPlanning(const YamlMap& top) {
   if (section.has("seed")) planning.seed = section.unsignedInteger("seed");
   if (section.has("keep_overlap")) planning.post_pass.trim = !section.boolean("keep_overlap");
   if (section.has("balance")) planning.post_pass.balance = section.boolean("balance");
+  if (section.has("block")) {
+    const YAML::Node& node = section.value("block");
+    const bool automatic = node.IsScalar() && node.Scalar() == "auto";
+    planning.block = automatic ? 0 : static_cast<int>(section.integer("block", 1, 4096));
+  }
   return planning;
 }
 
@@ -388,6 +395,8 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
   return mission;
 }
 
+int blockSize(const Mission& mission) { return plan::chooseBlockSize(mission.grid, mission.planning.block); }
+
 std::uint64_t missionHash(const Mission& mission) {
   Fnv1a h;
   h.text("dodge mission 1");
@@ -425,6 +434,7 @@ std::uint64_t missionHash(const Mission& mission) {
   h.u64(mission.planning.seed);
   h.u64(mission.planning.post_pass.trim ? 0 : 1);  // keep_overlap, as the hash always had it
   h.u64(mission.planning.post_pass.balance ? 1 : 0);
+  h.i64(blockSize(mission));  // the size used: auto and the number it picks agree
   h.text("timing");
   h.i64(mission.timing.heartbeat_period_ms);
   h.i64(mission.timing.dead_after_ms);
@@ -482,7 +492,8 @@ std::string formatMission(const Mission& mission) {
   if (mission.planning.gamma) out << "gamma: " << exactNumber(*mission.planning.gamma) << ", ";
   out << "greedy: " << (mission.planning.greedy ? "true" : "false") << ", seed: " << mission.planning.seed
       << ", keep_overlap: " << (mission.planning.post_pass.trim ? "false" : "true")
-      << ", balance: " << (mission.planning.post_pass.balance ? "true" : "false") << "}\n";
+      << ", balance: " << (mission.planning.post_pass.balance ? "true" : "false") << ", block: "
+      << (mission.planning.block == 0 ? std::string("auto") : std::to_string(mission.planning.block)) << "}\n";
   out << "timing: {heartbeat_period_ms: " << mission.timing.heartbeat_period_ms
       << ", dead_after_ms: " << mission.timing.dead_after_ms << ", start_timeout_s: " << mission.timing.start_timeout_s
       << "}\n";

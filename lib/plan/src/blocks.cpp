@@ -34,7 +34,7 @@ BlockGrid::BlockGrid(const map::CellGrid& fine, int block) : fine_(&fine), block
     block_of_[static_cast<std::size_t>(c)] = b;
     if (fine.isFree(c)) blocked[static_cast<std::size_t>(b)] = 0;
   }
-  coarse_ = map::CellGrid(rows, cols, std::move(blocked));
+  coarse_ = std::make_shared<const map::CellGrid>(rows, cols, std::move(blocked));
 }
 
 std::vector<map::CellId> BlockGrid::blocksOf(std::span<const map::CellId> cells) const {
@@ -45,7 +45,7 @@ std::vector<map::CellId> BlockGrid::blocksOf(std::span<const map::CellId> cells)
 }
 
 std::vector<map::CellId> BlockGrid::freeCells(map::CellId block) const {
-  const map::Cell b = coarse_.cell(block);
+  const map::Cell b = coarse_->cell(block);
   std::vector<map::CellId> out;
   for (int r = b.row * block_; r < std::min((b.row + 1) * block_, fine_->rows()); ++r) {
     for (int c = b.col * block_; c < std::min((b.col + 1) * block_, fine_->cols()); ++c) {

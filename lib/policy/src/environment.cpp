@@ -66,6 +66,12 @@ CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> sta
   bfs_depth_.assign(n, -1);
 }
 
+CoverageEnv::CoverageEnv(std::shared_ptr<const map::CellGrid> grid, std::vector<map::CellId> starts, std::vector<int> ids,
+                         EnvConfig config)
+    : CoverageEnv(*grid, std::move(starts), std::move(ids), config) {
+  owned_grid_ = std::move(grid);
+}
+
 void CoverageEnv::nodeFeatures(int robot, int node, std::span<float> out) const {
   std::fill(out.begin(), out.end(), 0.0F);
   if (node == lazyNode()) return;  // the lazy node's features are all zero

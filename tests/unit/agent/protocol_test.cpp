@@ -10,6 +10,7 @@
 #include "dodge/agent/memory_transport.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/policy/dodge_planner.hpp"
 #include "dodge/policy/episode.hpp"
 #include "dodge/policy/policy_file.hpp"
 #include "untrained_policy.hpp"
@@ -31,8 +32,8 @@ std::unique_ptr<ChoicePolicy> firstCandidate(const config::Mission&, int) {
 // Robots 0..3 on one bus; robot k's mission hash is hash + hash_offset[k].
 struct Fleet {
   explicit Fleet(BusOptions options = {}, const ChooserFactory& factory = firstCandidate,
-                 std::array<std::uint64_t, kRobots> hash_offset = {})
-      : mission(smallMission()), hash(config::missionHash(mission)), bus(kRobots, options) {
+                 std::array<std::uint64_t, kRobots> hash_offset = {}, config::Mission m = smallMission())
+      : mission(std::move(m)), hash(config::missionHash(mission)), bus(kRobots, options) {
     for (int k = 0; k < kRobots; ++k) {
       robots.push_back(std::make_unique<Protocol>(mission, hash + hash_offset[static_cast<std::size_t>(k)], k,
                                                   1000 + k, factory(mission, k), bus.endpoint(k)));
@@ -274,6 +275,32 @@ TEST(Protocol, PolicyChoosersReachFullCoverageWithIdenticalDigests) {
   policy::EpisodeRunner<float> runner(loaded->config);
   runner.play(loaded->params, env, policy::Decoding::kGreedy, nullptr, false);
   EXPECT_EQ(fleet.robots[0]->digest(), replicaDigest(env));
+}
+
+// On blocks the wire carries block choices; every replica agrees, and the plan each robot makes
+// of its replica is the single-process learned planner's with the same block size.
+TEST(Protocol, ABlockPlanMatchesTheSingleProcessPlanner) {
+  const auto path = untrainedPolicy();
+  const auto loaded = std::make_shared<const policy::LoadedPolicy>(policy::loadPolicy(path));
+  const ChooserFactory factory = [&](const config::Mission& mission, int index) -> std::unique_ptr<ChoicePolicy> {
+    return std::make_unique<PolicyChooser>(loaded, missionReplica(mission, loaded->config.envConfig(false)), index);
+  };
+  config::Mission mission = smallMission();
+  mission.planning.block = 2;
+  Fleet fleet(BusOptions{5, true, 0.2}, factory, {}, mission);
+  fleet.run(20000);
+  ASSERT_TRUE(replicasAgree(fleet));
+  const Protocol& robot = *fleet.robots[0];
+  EXPECT_EQ(robot.problem().block, 2);
+  EXPECT_EQ(robot.replica().cells(), 16);  // 4 x 4 blocks
+  const plan::Partition fleet_plan = epochPartition(robot.problem(), robot.replica(), fleet.mission.planning.post_pass);
+  policy::DodgeOptions o{path, false};
+  o.block = 2;
+  const policy::DodgePlanner planner(o);
+  const plan::Partition single = planner.plan({&fleet.mission.grid, robot.problem().starts, 1});
+  ASSERT_EQ(fleet_plan.subareas.size(), single.subareas.size());
+  for (std::size_t k = 0; k < single.subareas.size(); ++k) EXPECT_EQ(fleet_plan.subareas[k].cells, single.subareas[k].cells) << k;
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -524,6 +524,13 @@ TEST(MissionOptionsErrorTest, KeepOverlapAndBalanceAreTrueOrFalse) {
             "mission.yaml:9:12: planning.balance: expected true or false, found 'even'");
 }
 
+TEST(MissionOptionsErrorTest, BlockIsAutoOrAnIntegerInOneTo4096) {
+  EXPECT_EQ(missionError(withRest("planning:\n  block: 0\n")),
+            "mission.yaml:9:10: planning.block: expected auto or an integer in 1..4096 (cells), found '0'");
+  EXPECT_EQ(missionError(withRest("planning:\n  block: automatic\n")),
+            "mission.yaml:9:10: planning.block: expected auto or an integer in 1..4096 (cells), found 'automatic'");
+}
+
 TEST(MissionOptionsErrorTest, SeedIsANonNegativeInteger) {
   EXPECT_EQ(missionError(withRest("planning:\n  seed: -3\n")),
             "mission.yaml:9:9: planning.seed: expected a non-negative integer, found '-3'");
@@ -616,6 +623,7 @@ class MissionHashTest : public ::testing::Test {
       "  seed: 1\n"
       "  keep_overlap: false\n"
       "  balance: true\n"
+      "  block: auto\n"
       "timing:\n"
       "  heartbeat_period_ms: 100\n"
       "  dead_after_ms: 1000\n"
@@ -655,6 +663,8 @@ TEST_F(MissionHashTest, LayoutCommentsAndDefaultsDoNotChangeIt) {
   EXPECT_EQ(hashOf(changed("# base mission\n", "# another comment\n\n")), base);
   EXPECT_EQ(hashOf(changed("  gamma: 0.2\n", "  gamma: 0.20   # trailing comment\n")), base);
   EXPECT_EQ(hashOf(changed("  speed_cells_per_s: 20\n", "  speed_cells_per_s: 20.0\n")), base);
+  // The block size used is hashed: auto on this small map is cell level.
+  EXPECT_EQ(hashOf(changed("block: auto", "block: 1")), base);
   EXPECT_EQ(hashOf(changed("  greedy: true\n", "  greedy: True\n")), base);
 }
 
@@ -675,6 +685,7 @@ TEST_F(MissionHashTest, EachThingRobotsAgreeOnChangesIt) {
       {"seed: 1", "seed: 2"},
       {"keep_overlap: false", "keep_overlap: true"},
       {"balance: true", "balance: false"},
+      {"block: auto", "block: 2"},
       {"heartbeat_period_ms: 100", "heartbeat_period_ms: 110"},
       {"dead_after_ms: 1000", "dead_after_ms: 1001"},
       {"start_timeout_s: 30", "start_timeout_s: 31"},

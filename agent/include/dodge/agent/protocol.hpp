@@ -59,8 +59,8 @@ std::string_view toString(Rejection reason);
 // list prefixed by its length: equal digests mean equal replicas of the partition.
 std::uint64_t replicaDigest(const policy::CoverageEnv& env);
 
-// The replica every robot of `mission` starts from: its grid, ids and starts, `config` in
-// deployment mode (ends at full coverage). `mission` must outlive it.
+// The replica every robot of `mission` starts from: its grid (or blocks of it, config::blockSize),
+// ids and starts, `config` in deployment mode (ends at full coverage).
 policy::CoverageEnv missionReplica(const config::Mission& mission, policy::EnvConfig config);
 
 // Makes the choice policy of robot `index` of a re-planning epoch's replica.

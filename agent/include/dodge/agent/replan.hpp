@@ -59,6 +59,9 @@
 #include "dodge/agent/messages.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/map/cell_grid.hpp"
+#include "dodge/plan/blocks.hpp"
+#include "dodge/plan/post_pass.hpp"
+#include "dodge/policy/environment.hpp"
 #include "dodge/route/stc.hpp"
 
 namespace dodge::agent {
@@ -66,16 +69,31 @@ namespace dodge::agent {
 // What one epoch plans: the cells to cover (the free cells of `grid`; the rest of the map is
 // blocked in it), the participants and where they start, and the cells each participant holds
 // already (planning kind: the choices kept).
+// With a block size above 1 the policy plans on `blocks` (plan/blocks.hpp): the replica, the
+// choices on the wire and the claims are in blocks, the grid and the starts in cells.
 struct EpochProblem {
   std::uint32_t epoch = 0;
   std::shared_ptr<const map::CellGrid> grid;
   std::vector<int> ids;                           // ascending
   std::vector<map::CellId> starts;                // starts[k] belongs to ids[k]
-  std::vector<std::vector<map::CellId>> claims;   // claims[k]: cells held besides the start, in order
+  std::vector<std::vector<map::CellId>> claims;   // claims[k]: nodes held besides the start, in order
+  int block = 1;                                  // config::blockSize of the mission
+  std::shared_ptr<const plan::BlockGrid> blocks;  // of `grid`, when block > 1
 };
 
-// The first epoch: the mission's grid, robots and starts.
+// The first epoch: the mission's grid, robots and starts, its block size.
 EpochProblem missionProblem(const config::Mission& mission);
+
+// Sets problem.block and builds problem.blocks over problem.grid.
+void setBlocks(EpochProblem& problem, int block);
+
+// The replica an epoch's planning starts from (claims not applied): the grid or its blocks, the
+// starts or their blocks, `config` in deployment mode.
+policy::CoverageEnv epochReplica(const EpochProblem& problem, policy::EnvConfig config);
+
+// The epoch's plan from its finished replica: the replica's subareas, projected onto cells when
+// it planned on blocks, then the mission's post-passes.
+plan::Partition epochPartition(const EpochProblem& problem, const policy::CoverageEnv& replica, const plan::PostPass& pass);
 
 // Every robot's assignment as far as the fleet has agreed: identical on every robot, because it
 // changes only when an epoch's planning ends (same replica everywhere) and on a commit.

@@ -27,6 +27,9 @@
 //                              #   where the others stay connected (plan::trimOverlaps)
 //     balance: true            #   true or false; true moves border cells from larger to smaller
 //                              #   neighbouring subareas until the sizes are even (plan::balanceSubareas)
+//     block: auto              #   auto or an integer in 1..4096: the policy plans on blocks of
+//                              #   that many cells square (plan/blocks.hpp); 1 is cell level, auto
+//                              #   plan::autoBlockSize of the map. The hash takes the size used.
 //   timing:                    # optional, as are all its keys
 //     heartbeat_period_ms: 100 #   an integer in 10..10000
 //     dead_after_ms: 1000      #   an integer in 1..600000, above 2 x heartbeat_period_ms: a peer
@@ -65,6 +68,7 @@ struct PlanningOptions {
   bool greedy = true;      // greedy decoding; false samples actions seeded by `seed`
   std::uint64_t seed = 1;  // the plan's random choices
   plan::PostPass post_pass;  // keep_overlap: !post_pass.trim; balance: post_pass.balance
+  int block = 0;             // 0: auto (plan::autoBlockSize); else the block size in cells
 };
 
 struct TimingOptions {
@@ -112,6 +116,10 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
 // cannot be read is hashed by its path string instead; loading it will fail later, where the
 // error names it.
 std::uint64_t missionHash(const Mission& mission);
+
+// The block size the mission's learned plans use on its grid: planning.block, auto resolved
+// (plan::chooseBlockSize). Every epoch of the mission uses it.
+int blockSize(const Mission& mission);
 
 // The mission as a self-contained YAML file: every option written out, the map file and the
 // policy as absolute paths, starts as cells. parseMission of it gives a mission with the same

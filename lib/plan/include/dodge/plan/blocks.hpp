@@ -7,6 +7,7 @@
 // rest of the robot's subarea are handed to a subarea they touch, and the cell-level post-passes
 // (post_pass.hpp) give the final sizes. Block size 1 is the cell-level planner itself.
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -32,7 +33,8 @@ class BlockGrid {
   int block() const { return block_; }
   const map::CellGrid& fine() const { return *fine_; }
   // ceil(rows / b) x ceil(cols / b); a block is blocked when all its cells are.
-  const map::CellGrid& coarse() const { return coarse_; }
+  const map::CellGrid& coarse() const { return *coarse_; }
+  const std::shared_ptr<const map::CellGrid>& coarseShared() const { return coarse_; }
   map::CellId blockOf(map::CellId cell) const { return block_of_[static_cast<std::size_t>(cell)]; }
   std::vector<map::CellId> blocksOf(std::span<const map::CellId> cells) const;
   // The free cells of `block`, ascending.
@@ -41,7 +43,7 @@ class BlockGrid {
  private:
   const map::CellGrid* fine_;
   int block_;
-  map::CellGrid coarse_;
+  std::shared_ptr<const map::CellGrid> coarse_;
   std::vector<map::CellId> block_of_;  // per fine cell
 };
 

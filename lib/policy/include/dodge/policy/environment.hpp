@@ -18,6 +18,7 @@
 // |T_i ∩ T_j| (plan::Metrics uses the same definition).
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -48,6 +49,9 @@ class CoverageEnv {
   // dodge::PlanningError when an id is outside [0, C_l) or repeated, or the problem is invalid
   // (plan::validateProblem).
   CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> starts, std::vector<int> ids, EnvConfig config);
+  // The same, keeping `grid` alive for as long as the environment (and its copies) live.
+  CoverageEnv(std::shared_ptr<const map::CellGrid> grid, std::vector<map::CellId> starts, std::vector<int> ids,
+              EnvConfig config);
 
   const map::CellGrid& grid() const { return *grid_; }
   const EnvConfig& config() const { return config_; }
@@ -106,6 +110,7 @@ class CoverageEnv {
   void applyCell(int robot, map::CellId cell);
   void advanceTurn();
 
+  std::shared_ptr<const map::CellGrid> owned_grid_;  // set by the owning constructor only
   const map::CellGrid* grid_;
   map::CellGraph graph_;
   EnvConfig config_;
