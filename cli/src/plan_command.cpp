@@ -8,14 +8,18 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "commands.hpp"
 #include "dodge/core/exit_status.hpp"
 #include "dodge/io/plan_json.hpp"
 #include "dodge/io/plan_svg.hpp"
+#include "dodge/plan/darp_planner.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/route/stc.hpp"
 #include "dodge/route/waypoints.hpp"
 #include "dodge/planners/registry.hpp"
+#include "dodge/policy/dodge_planner.hpp"
 #include "planner_options.hpp"
 #include "scenario.hpp"
 
@@ -78,11 +82,68 @@ std::unique_ptr<plan::Planner> makePlanner(const Args& args) {
   return info.make(options);
 }
 
-// The timed partition, each robot's STC route and the metrics.
-io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, const plan::Problem& problem) {
+// The learned planner's progress on stderr once a plan has run for 2 s: cells covered on the grid
+// it plans on, elapsed time and ETA (its decisions cost about the same each, so the ETA is linear
+// in the cells left); redrawn in place on a terminal, else a line every tenth of the way.
+class PlanProgress {
+ public:
+  // `unit`: what the planner's grid is made of ("cells", "blocks").
+  PlanProgress(std::ostream& err, std::string unit)
+      : err_(err), unit_(std::move(unit)), tty_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+  ~PlanProgress() {
+    if (shown_ && tty_) err_ << '\n' << std::flush;
+  }
+
+  void operator()(int uncovered, int total) {
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 2.0 || total <= 0) return;
+    const int done = total - uncovered;
+    const int tenth = done * 10 / total;
+    if (tty_ ? now - last_ < std::chrono::milliseconds(250) : tenth == last_tenth_) return;
+    last_ = now;
+    last_tenth_ = tenth;
+    shown_ = true;
+    const double eta = done > 0 ? elapsed / done * uncovered : 0.0;
+    char line[160];
+    std::snprintf(line, sizeof line, "%splanning: %d/%d %s %3d%%  elapsed %s  ETA %s%s", tty_ ? "\r" : "", done, total,
+                  unit_.c_str(), done * 100 / total, formatDuration(elapsed).c_str(), formatDuration(eta).c_str(), tty_ ? "" : "\n");
+    err_ << line << std::flush;
+  }
+
+ private:
+  std::ostream& err_;
+  std::string unit_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_{};
+  int last_tenth_ = -1;
+  bool shown_ = false;
+};
+
+// The timed partition, each robot's STC route and the metrics. The learned planner reports its
+// progress on `err` and its block size in `block`.
+io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, const plan::Problem& problem, std::ostream& err,
+                            int& block) {
   const auto t0 = std::chrono::steady_clock::now();
   io::PlanRecord record;
-  record.partition = planner.plan(problem);
+  if (const auto* learned = dynamic_cast<const policy::DodgePlanner*>(&planner)) {
+    PlanProgress progress(err, learned->blockSize(problem) > 1 ? "blocks" : "cells");
+    policy::DodgePlanner::Detail d = learned->planDetail(problem, [&](int uncovered, int total) { progress(uncovered, total); });
+    record.partition = std::move(d.partition);
+    block = d.block;
+  } else if (const auto* darp = dynamic_cast<const plan::DarpPlanner*>(&planner)) {
+    plan::DarpResult r = darp->solve(problem);
+    record.partition = std::move(r.partition);
+    if (r.budget_spent) {
+      err << "dodge plan: darp: its budget of " << r.iteration_budget
+          << " iterations ran out; the plan is the most balanced connected assignment it met, every subarea within "
+          << r.threshold_cells << " cells of the fair share\n";
+    }
+    if (r.geodesic_fallback) err << "dodge plan: darp: no assignment had every region connected; the plan is the geodesic variant's\n";
+  } else {
+    record.partition = planner.plan(problem);
+  }
   const auto t1 = std::chrono::steady_clock::now();
   record.planner = std::string(planner.name());
   record.map_source = s.source;
@@ -97,10 +158,13 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
   return record;
 }
 
-// The map, one line per robot and the metrics table.
-void printPlan(std::ostream& out, const Scenario& s, const io::PlanRecord& record) {
+// The map, one line per robot and the metrics table; `block` is the learned planner's (0: none).
+void printPlan(std::ostream& out, const Scenario& s, const io::PlanRecord& record, int block) {
   out << "map: " << s.source << ", " << s.grid.rows() << "x" << s.grid.cols() << " cells, " << s.grid.freeCount()
-      << " free; planner " << record.planner << "; " << s.starts.size() << " robots\n\n";
+      << " free; planner " << record.planner
+      << (block > 1 ? " on blocks of " + std::to_string(block) + "x" + std::to_string(block) + " cells"
+                    : std::string(block == 1 ? " at cell level" : ""))
+      << "; " << s.starts.size() << " robots\n\n";
   out << "robot  start       cells  route  turns\n";
   for (std::size_t k = 0; k < s.starts.size(); ++k) {
     const map::Cell c = s.grid.cell(s.starts[k]);
@@ -134,7 +198,7 @@ void writeRequestedFiles(std::ostream& out, const Args& args, const Scenario& s,
 
 }  // namespace
 
-int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
+int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   PlannerFlags flags = plannerFlags(kOwnOptions);
   flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg",
                        "--routes"});
@@ -147,8 +211,9 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   const Scenario s = loadScenario(args);
   const auto planner = makePlanner(args);
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
-  const io::PlanRecord record = planScenario(s, *planner, problem);
-  printPlan(out, s, record);
+  int block = 0;
+  const io::PlanRecord record = planScenario(s, *planner, problem, err, block);
+  printPlan(out, s, record, block);
   writeRequestedFiles(out, args, s, record);
   return record.metrics.full_coverage ? exit_status::kOk : exit_status::kFailed;
 }

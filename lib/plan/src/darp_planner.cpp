@@ -479,6 +479,10 @@ DarpResult DarpSolver::run() {
     const double automatic = 6e8 / (static_cast<double>(f_) * m_);
     budget = static_cast<int>(std::clamp(automatic, 20000.0, 80000.0));
   }
+  const long long total = options_.total_iterations > 0
+                              ? options_.total_iterations
+                              : std::max(1LL, static_cast<long long>(6e9 / (static_cast<double>(f_) * m_)));
+  result.iteration_budget = static_cast<int>(std::min<long long>(total, std::numeric_limits<int>::max()));
   auto answer = [&](const std::vector<int>& owner, double worst) {
     result.threshold_cells = static_cast<int>(std::floor(worst + 1e-9)) + 1;
     result.partition = partition(owner);
@@ -490,6 +494,10 @@ DarpResult DarpSolver::run() {
     if (threshold == first_threshold_ || options_.restart_rounds) restart();
     int split_streak = 0;  // iterations in a row whose regions were not all connected
     for (int it = 0; it < budget; ++it) {
+      if (result.iterations >= result.iteration_budget) {
+        result.budget_spent = true;
+        break;
+      }
       evaluate();
       ++result.iterations;
       split_streak = split_ > 0 ? split_streak + 1 : 0;
@@ -508,6 +516,7 @@ DarpResult DarpSolver::run() {
       assign<true>();
       if (result.iterations % kRescalePeriod == 0) rescale();
     }
+    if (result.budget_spent) break;
   }
   // Reached with geodesic distances only after the last threshold: their first assignment is
   // connected (the cell before x on a shortest path from x's robot goes to the same robot), so
@@ -522,6 +531,9 @@ DarpResult DarpSolver::run() {
 DarpPlanner::DarpPlanner(DarpOptions options) : options_(options) {
   if (options_.max_iterations < 0) {
     throw UsageError("darp: max_iterations: expected 0 (automatic) or more, found " + std::to_string(options_.max_iterations));
+  }
+  if (options_.total_iterations < 0) {
+    throw UsageError("darp: total_iterations: expected 0 (automatic) or more, found " + std::to_string(options_.total_iterations));
   }
   if (options_.last_threshold < 0) {
     throw UsageError("darp: last_threshold: expected 0 (none) or more, found " + std::to_string(options_.last_threshold));
@@ -554,6 +566,7 @@ DarpOptions darpVariant(std::string_view name, std::string_view field) {
   o.restart_rounds = !reference;
   o.reference_goal = reference;
   o.last_threshold = reference ? 2 : 0;
+  o.total_iterations = std::numeric_limits<int>::max();  // as they were: no budget over all rounds
   return o;
 }
 
@@ -564,9 +577,14 @@ DarpResult DarpPlanner::solve(const Problem& problem) const {
   DarpResult result = DarpSolver(problem, options_).run();
   if (result.connected) return result;
   // No iteration had every region connected: the geodesic variant always has one (its first).
+  // It gets what is left of the budget.
   const int spent = result.iterations;
-  result = DarpSolver(problem, darpVariant("geodesic", "darp-variant")).run();
+  const int budget = result.iteration_budget;
+  DarpOptions geodesic = darpVariant("geodesic", "darp-variant");
+  geodesic.total_iterations = std::max(1, budget - spent);
+  result = DarpSolver(problem, geodesic).run();
   result.iterations += spent;
+  result.iteration_budget = budget;
   result.geodesic_fallback = true;
   return result;
 }

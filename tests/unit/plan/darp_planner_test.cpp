@@ -129,6 +129,26 @@ TEST(DarpPlanner, ReferenceVariantGivesUpAfterItsLastThreshold) {
   EXPECT_EQ(result.iterations, 80000 + 40000 + 20000);
 }
 
+// Robot 0 is walled in at the corridor's end, so no round ever meets its goal: the budget over
+// all rounds ends the run with the best connected assignment, and says so.
+TEST(DarpPlanner, ABudgetOverAllRoundsEndsTheRunWithItsBestAssignment) {
+  const map::LoadedMap m = map::parseTextMap("01......\n", "corridor");
+  const Problem problem{&m.grid, startsOf(m), 1};
+  DarpOptions o;
+  o.total_iterations = 500;
+  const DarpResult result = DarpPlanner(o).solve(problem);
+  ASSERT_TRUE(isValidPartition(problem, result.partition));
+  EXPECT_TRUE(result.budget_spent);
+  EXPECT_EQ(result.iterations, 500);
+  EXPECT_EQ(result.iteration_budget, 500);
+  EXPECT_EQ(result.threshold_cells, 4);  // 1 and 7 cells against a fair share of 4
+  // Automatic: 6e9 / (F * m).
+  const DarpResult automatic = DarpPlanner().solve(problem);
+  EXPECT_EQ(automatic.iteration_budget, static_cast<int>(6e9 / (8.0 * 2)));
+  EXPECT_FALSE(automatic.budget_spent);  // the rounds give up first: 20000 + 10000 + ... per threshold
+  EXPECT_THROW(DarpPlanner(DarpOptions{.total_iterations = -1}), UsageError);
+}
+
 TEST(DarpPlanner, VariantNamesAreChecked) {
   const DarpOptions reference = darpVariant("reference", "variant");
   EXPECT_EQ(reference.start_distance, DarpDistance::kEuclidean);

@@ -58,6 +58,13 @@ struct DarpOptions {
   // to 20 robots, 20000 at 49x49 with 14 or 20). Converged runs needed up to 73,110 iterations at
   // 20x20 and 9,826 at 49x49 with 20 robots (README, "DARP"). Otherwise at least 1.
   int max_iterations = 0;
+  // Iterations over all rounds (the fallback's apart) before the run ends with the most balanced
+  // connected assignment it has met, whatever the threshold (DarpResult::budget_spent). 0:
+  // automatic, 6e9 / (F * m), about a minute on one core here at any size (an iteration costs
+  // about 10 ns per cell and robot): 139k at 49x49 with 20 robots, which no run there reaches
+  // (rounds halve: at most about twice max_iterations), 20k at 128x128 and 5k at 256x256 with 20
+  // robots, 1k at 256x256 with 100. Deterministic: a count, not a clock. Otherwise at least 1.
+  int total_iterations = 0;
   // When > 0, a round also ends after this many iterations in a row in which some region was
   // split. Not in the paper or the implementation; off by default. Measured with geodesic
   // distances, before issue 19: the runs that never balanced (about 1 in 8 with 20 robots on
@@ -93,7 +100,7 @@ struct DarpOptions {
 // The options of a named variant: "dodge" (DarpOptions{}), "reference" (the authors' Python
 // implementation: Euclidean distances, every robot not above the band shrinks, rounds carry on,
 // its goal and thresholds, 80000 iterations, dcells = 2) or "geodesic" (this project's DARP
-// before it used Euclidean distances). Throws dodge::UsageError naming `field` for another name.
+// before it used Euclidean distances); neither has a budget over all rounds. Throws dodge::UsageError naming `field` for another name.
 DarpOptions darpVariant(std::string_view name, std::string_view field);
 
 // What one run did, besides the partition: for reports, benchmarks and tests.
@@ -105,6 +112,10 @@ struct DarpResult {
   // No iteration of the chosen variant had every region connected (Euclidean distances can keep
   // a region split across a wall), so the answer is the geodesic variant's.
   bool geodesic_fallback = false;
+  // The run reached total_iterations: the answer is the most balanced connected assignment met
+  // (threshold_cells says how far from the rounding limit), not one the rounds converged to.
+  bool budget_spent = false;
+  int iteration_budget = 0;  // the total_iterations that applied
 };
 
 class DarpPlanner final : public Planner {
