@@ -395,7 +395,9 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
   return mission;
 }
 
-int blockSize(const Mission& mission) { return plan::chooseBlockSize(mission.grid, mission.planning.block); }
+int blockSize(const Mission& mission) {
+  return plan::chooseBlockSize(mission.grid, static_cast<int>(mission.robots.size()), mission.planning.block);
+}
 
 std::uint64_t missionHash(const Mission& mission) {
   Fnv1a h;

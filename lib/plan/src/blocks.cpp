@@ -10,16 +10,17 @@
 
 namespace dodge::plan {
 
-int autoBlockSize(int rows, int cols) {
+int autoBlockSize(int rows, int cols, int robots) {
+  const long long most = std::max<long long>(kAutoBlockNodes, static_cast<long long>(kAutoBlocksPerRobot) * robots);
   int b = 1;
   const auto nodes = [&](int s) { return static_cast<long long>((rows + s - 1) / s) * ((cols + s - 1) / s); };
-  while (nodes(b) > kAutoBlockNodes) ++b;
+  while (nodes(b) > most) ++b;
   return b;
 }
 
-int chooseBlockSize(const map::CellGrid& grid, int requested) {
+int chooseBlockSize(const map::CellGrid& grid, int robots, int requested) {
   if (requested < 0) throw std::invalid_argument("chooseBlockSize: requested size " + std::to_string(requested) + " < 0");
-  return requested == 0 ? autoBlockSize(grid.rows(), grid.cols()) : requested;
+  return requested == 0 ? autoBlockSize(grid.rows(), grid.cols(), robots) : requested;
 }
 
 BlockGrid::BlockGrid(const map::CellGrid& fine, int block) : fine_(&fine), block_(block) {

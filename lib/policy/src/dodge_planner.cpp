@@ -18,17 +18,13 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
 int DodgePlanner::blockSize(const plan::Problem& problem) const {
   if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
   plan::validateProblem(problem);
-  return plan::chooseBlockSize(*problem.grid, options_.block);
+  return plan::chooseBlockSize(*problem.grid, static_cast<int>(problem.starts.size()), options_.block);
 }
 
 DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
                                               const std::function<void(int, int)>& progress) const {
   if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
   const int m = static_cast<int>(problem.starts.size());
-  if (m > policy_.config.max_robots) {
-    throw PlanningError("plan: robots: the policy " + policy_.source + " handles at most " +
-                        std::to_string(policy_.config.max_robots) + " robots (C_l), found " + std::to_string(m));
-  }
   Detail out;
   out.block = blockSize(problem);
   const plan::BlockGrid blocks(*problem.grid, out.block);
@@ -39,6 +35,7 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   std::iota(ids.begin(), ids.end(), 0);
   EnvConfig env_config = policy_.config.envConfig(false);
   env_config.shared_starts = out.block > 1;
+  env_config.wide_teams = true;  // beyond C_l robots: each sees its nearest peers (environment.hpp)
   CoverageEnv env(grid, std::move(starts), ids, env_config);
   EpisodeRunner<float> runner(policy_.config);
   runner.net().setThreads(options_.threads);
@@ -93,7 +90,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        Kind::kText,
        "auto|N",
        {"plan on blocks of N x N cells, projected onto cells after", "(default auto: the smallest N with at most " +
-        std::to_string(plan::kAutoBlockNodes) + " blocks;", "1: cell level)"}},
+        std::to_string(plan::kAutoBlockNodes) + " blocks,", "or " + std::to_string(plan::kAutoBlocksPerRobot) + " per robot for larger teams; 1: cell level)"}},
       {"no-balance",
        Kind::kSwitch,
        "",

@@ -23,15 +23,18 @@ CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> sta
   if (ids_.size() != starts_.size()) {
     throw PlanningError("environment: " + std::to_string(starts_.size()) + " starts but " + std::to_string(ids_.size()) + " ids");
   }
-  std::vector<std::uint8_t> seen(static_cast<std::size_t>(std::max(config_.max_robots, 1)), 0);
+  const bool wide = config_.wide_teams && static_cast<int>(ids_.size()) > config_.max_robots;
+  std::vector<int> sorted_ids = ids_;
+  std::sort(sorted_ids.begin(), sorted_ids.end());
+  if (const auto twice = std::adjacent_find(sorted_ids.begin(), sorted_ids.end()); twice != sorted_ids.end()) {
+    throw PlanningError("environment: robot id " + std::to_string(*twice) + " is repeated");
+  }
   for (std::size_t k = 0; k < ids_.size(); ++k) {
     const int id = ids_[k];
-    if (id < 0 || id >= config_.max_robots) {
+    if (id < 0 || (!wide && id >= config_.max_robots)) {
       throw PlanningError("environment: robot " + std::to_string(k) + ": id " + std::to_string(id) +
                           " is outside [0, " + std::to_string(config_.max_robots) + ") (C_l, the policy's capacity)");
     }
-    if (seen[static_cast<std::size_t>(id)] != 0) throw PlanningError("environment: robot id " + std::to_string(id) + " is repeated");
-    seen[static_cast<std::size_t>(id)] = 1;
   }
   const auto m = starts_.size();
   const auto n = static_cast<std::size_t>(cells());
@@ -55,6 +58,7 @@ CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> sta
     for (std::size_t c = 0; c < n; ++c) apf_[c] = top > 0.0 ? static_cast<float>(sum[c] / top) : 0.0F;
   }
 
+  if (wide) assignSlots();
   member_.assign(m * n, 0);
   holders_.assign(n, 0);
   chosen_.assign(m, {});
@@ -72,6 +76,27 @@ CoverageEnv::CoverageEnv(std::shared_ptr<const map::CellGrid> grid, std::vector<
   owned_grid_ = std::move(grid);
 }
 
+void CoverageEnv::assignSlots() {
+  const auto m = starts_.size();
+  const auto cl = static_cast<std::size_t>(config_.max_robots);
+  slot_.assign(m * m, -1);
+  std::vector<std::pair<long long, std::size_t>> near(m);
+  std::vector<std::size_t> seen;
+  for (std::size_t r = 0; r < m; ++r) {
+    const map::Cell a = grid_->cell(starts_[r]);
+    for (std::size_t k = 0; k < m; ++k) {
+      const map::Cell b = grid_->cell(starts_[k]);
+      const long long dr = a.row - b.row, dc = a.col - b.col;
+      near[k] = {k == r ? -1 : dr * dr + dc * dc, k};  // itself first
+    }
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(cl), near.end());
+    seen.clear();
+    for (std::size_t j = 0; j < cl; ++j) seen.push_back(near[j].second);
+    std::sort(seen.begin(), seen.end(), [&](std::size_t x, std::size_t y) { return ids_[x] < ids_[y]; });
+    for (std::size_t j = 0; j < cl; ++j) slot_[r * m + seen[j]] = static_cast<int>(j);
+  }
+}
+
 void CoverageEnv::nodeFeatures(int robot, int node, std::span<float> out) const {
   std::fill(out.begin(), out.end(), 0.0F);
   if (node == lazyNode()) return;  // the lazy node's features are all zero
@@ -86,8 +111,11 @@ void CoverageEnv::nodeFeatures(int robot, int node, std::span<float> out) const 
     return;
   }
   if (holders_[static_cast<std::size_t>(node)] == 0) return;
+  const auto m = static_cast<std::size_t>(robots());
   for (int k = 0; k < robots(); ++k) {
-    if (holds(k, node)) out[static_cast<std::size_t>(kPositionFeatures + id(k))] = 1.0F;
+    if (!holds(k, node)) continue;
+    const int slot = slot_.empty() ? id(k) : slot_[static_cast<std::size_t>(robot) * m + static_cast<std::size_t>(k)];
+    out[static_cast<std::size_t>(kPositionFeatures + (slot < 0 ? config_.max_robots : slot))] = 1.0F;
   }
 }
 

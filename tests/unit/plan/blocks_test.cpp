@@ -51,18 +51,19 @@ TEST(BlockGrid, ABlockIsFreeWhenAnyOfItsCellsIs) {
 }
 
 TEST(BlockGrid, AutoSizeKeepsTheCoarseGridSmall) {
-  EXPECT_EQ(autoBlockSize(20, 20), 1);  // 400 nodes: cell level
-  EXPECT_EQ(autoBlockSize(49, 49), 3);  // 17 x 17 = 289
+  EXPECT_EQ(autoBlockSize(20, 20, 20), 1);  // 400 nodes: cell level
+  EXPECT_EQ(autoBlockSize(49, 49, 20), 3);  // 17 x 17 = 289
+  EXPECT_EQ(autoBlockSize(256, 256, 100), 9);  // 29 x 29 = 841 <= 1000 nodes, 10 per robot
   for (const int side : {21, 49, 128, 256, 1000}) {
-    const int b = autoBlockSize(side, side);
+    const int b = autoBlockSize(side, side, 8);
     const int coarse = (side + b - 1) / b;
     EXPECT_LE(coarse * coarse, kAutoBlockNodes) << side;
     const int finer = (side + b - 2) / (b - 1);
     EXPECT_GT(finer * finer, kAutoBlockNodes) << side;  // b is the smallest such size
   }
   const map::CellGrid grid(49, 49, std::vector<std::uint8_t>(49 * 49, 0));
-  EXPECT_EQ(chooseBlockSize(grid, 0), 3);
-  EXPECT_EQ(chooseBlockSize(grid, 5), 5);
+  EXPECT_EQ(chooseBlockSize(grid, 20, 0), 3);
+  EXPECT_EQ(chooseBlockSize(grid, 20, 5), 5);
 }
 
 // Robot 0 chose the left block, robot 1 the right one; a wall inside the left block cuts its

@@ -174,15 +174,18 @@ TEST(DodgePlanner, BlockSizesAreChecked) {
   }
 }
 
-TEST(DodgePlanner, RefusesMoreRobotsThanThePolicyHandles) {
+// A team larger than the policy's C_l = 20 plans too (each robot sees its nearest peers) and gets
+// a valid plan.
+TEST(DodgePlanner, PlansForMoreRobotsThanThePolicysSlots) {
   const auto path = untrainedPolicy();
   const DodgePlanner planner(DodgeOptions{path, false});
-  const map::Terrain t = map::generateTerrain({5, 5, 1, 21});
-  try {
-    planner.plan({&t.grid, t.starts, 1});
-    FAIL();
-  } catch (const PlanningError& e) {
-    EXPECT_NE(std::string(e.what()).find("handles at most 20 robots (C_l), found 21"), std::string::npos) << e.what();
+  const map::Terrain t = map::generateTerrain({14, 13, 1, 26});
+  const Partition p = planner.plan({&t.grid, t.starts, 1});
+  EXPECT_TRUE(computeMetrics(t.grid, p).full_coverage);
+  const map::CellGraph graph(t.grid);
+  for (std::size_t k = 0; k < p.subareas.size(); ++k) {
+    EXPECT_TRUE(std::binary_search(p.subareas[k].cells.begin(), p.subareas[k].cells.end(), t.starts[k])) << k;
+    EXPECT_TRUE(graph.isConnected(p.subareas[k].cells)) << k;
   }
   std::filesystem::remove(path);
 }

@@ -179,6 +179,30 @@ TEST(CoverageEnv, RejectsIdsOutsideCapacity) {
   EXPECT_THROW(CoverageEnv(s.grid, {0, 11}, {2, 2}, EnvConfig{}), PlanningError);
 }
 
+// More robots than C_l: robot r sees itself and its C_l - 1 nearest robots in slots 0..C_l - 1 by
+// id order, and the others' cells as obstacles; without wide_teams such ids are refused.
+TEST(CoverageEnv, WideTeamsSeeTheirNearestPeersInTheSlots) {
+  const map::CellGrid grid(1, 6, std::vector<std::uint8_t>(6, 0));
+  EnvConfig c;
+  c.max_robots = 2;
+  EXPECT_THROW(CoverageEnv(grid, {0, 1, 5}, {0, 1, 2}, c), PlanningError);
+  c.wide_teams = true;
+  const CoverageEnv env(grid, {0, 1, 5}, {0, 1, 2}, c);
+  std::vector<float> f(static_cast<std::size_t>(env.featureDim()));
+  const auto slots = [&](int robot, int cell) {
+    env.nodeFeatures(robot, cell, f);
+    return std::vector<float>(f.begin() + kPositionFeatures, f.end());
+  };
+  // Robot 0 (cell 0) sees robot 1 (cell 1) as its peer; robot 2 (cell 5) is an obstacle to it.
+  EXPECT_EQ(slots(0, 0), (std::vector<float>{1, 0, 0}));
+  EXPECT_EQ(slots(0, 1), (std::vector<float>{0, 1, 0}));
+  EXPECT_EQ(slots(0, 5), (std::vector<float>{0, 0, 1}));
+  // Robot 2's nearest is robot 1: slots by id, 1 then 2; robot 0 is an obstacle to it.
+  EXPECT_EQ(slots(2, 5), (std::vector<float>{0, 1, 0}));
+  EXPECT_EQ(slots(2, 1), (std::vector<float>{1, 0, 0}));
+  EXPECT_EQ(slots(2, 0), (std::vector<float>{0, 0, 1}));
+}
+
 // A coarse grid's block can hold two starts: with shared_starts both robots hold it from the
 // start and it counts as overlap; without, it is refused as before.
 TEST(CoverageEnv, SharedStartsAreHeldByBothWhenAllowed) {

@@ -16,14 +16,17 @@
 
 namespace dodge::plan {
 
-// The block size `auto` picks for a rows x cols grid: the smallest b whose coarse grid has at
-// most kAutoBlockNodes nodes (obstacle blocks count: the policy attends over them too).
+// The block size `auto` picks for a rows x cols grid and a team of `robots`: the smallest b whose
+// coarse grid has at most max(kAutoBlockNodes, kAutoBlocksPerRobot * robots) nodes (obstacle
+// blocks count: the policy attends over them too), so a large team still gets several blocks
+// each.
 inline constexpr int kAutoBlockNodes = 400;
-int autoBlockSize(int rows, int cols);
+inline constexpr int kAutoBlocksPerRobot = 10;
+int autoBlockSize(int rows, int cols, int robots);
 
 // The block size a plan uses: `requested`, or autoBlockSize when it is 0. Robots whose starts
 // share a block start on the same coarse node and both hold it.
-int chooseBlockSize(const map::CellGrid& grid, int requested);
+int chooseBlockSize(const map::CellGrid& grid, int robots, int requested);
 
 class BlockGrid {
  public:

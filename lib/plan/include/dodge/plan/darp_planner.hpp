@@ -60,10 +60,11 @@ struct DarpOptions {
   int max_iterations = 0;
   // Iterations over all rounds (the fallback's apart) before the run ends with the most balanced
   // connected assignment it has met, whatever the threshold (DarpResult::budget_spent). 0:
-  // automatic, 6e9 / (F * m), about a minute on one core here at any size (an iteration costs
-  // about 10 ns per cell and robot): 139k at 49x49 with 20 robots, which no run there reaches
-  // (rounds halve: at most about twice max_iterations), 20k at 128x128 and 5k at 256x256 with 20
-  // robots, 1k at 256x256 with 100. Deterministic: a count, not a clock. Otherwise at least 1.
+  // automatic, 6e9 / (F * m): 139k at 49x49 with 20 robots, which no run there reaches (rounds
+  // halve: at most about twice max_iterations), 20k at 128x128 and 5k at 256x256 with 20 robots,
+  // 1k at 256x256 with 100. Measured on one core: at most 39 s at 128x128 and 105-203 s at
+  // 256x256 with 20 robots (README, "The learned planner at scale"). Deterministic: a count, not
+  // a clock. Otherwise at least 1.
   int total_iterations = 0;
   // When > 0, a round also ends after this many iterations in a row in which some region was
   // split. Not in the paper or the implementation; off by default. Measured with geodesic

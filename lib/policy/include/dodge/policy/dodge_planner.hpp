@@ -41,7 +41,8 @@ class DodgePlanner final : public plan::Planner {
   explicit DodgePlanner(DodgeOptions options = {});
 
   std::string_view name() const override { return "dodge"; }
-  // Robot k gets id k (the occupancy slot); throws PlanningError beyond the policy's C_l robots.
+  // Robot k gets id k (the occupancy slot); a team larger than the policy's C_l has each robot
+  // see itself and its C_l - 1 nearest peers (EnvConfig::wide_teams).
   // Subareas are connected and hold their starts. The policy may claim a cell twice; the post
   // pass (balance.hpp) then keeps it in one holder where it can and evens out the sizes, as
   // options.post_pass says.

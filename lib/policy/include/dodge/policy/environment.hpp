@@ -11,7 +11,10 @@
 //   w     artificial potential field, eq. (3): eta * sum_i 1 / (||(n, g_i)||_s + 1), eta scaling
 //         the largest value to 1; 0 on obstacles (and everywhere when the APF is switched off)
 //   o     multi-hot occupancy of length C_l + 1: slot id for each robot holding the cell, slot
-//         C_l for an obstacle
+//         C_l for an obstacle. A team larger than C_l (only where ids may exceed it,
+//         EnvConfig::wide_teams): robot i sees itself and its C_l - 1 nearest robots (straight-line
+//         distance between starts, ties to the lower index), in id order, in slots 0..C_l - 1, and
+//         the cells of every other robot as obstacles.
 // Candidates C_i^t: free cells not in T_i that are 4-adjacent to T_i. Cells other robots hold
 // stay candidates: overlap is possible and penalised by the reward.
 // Reward R_m = -(r_r + r_o), eq. (4): r_r free cells nobody holds, r_o = sum over pairs i < j of
@@ -38,6 +41,8 @@ struct EnvConfig {
   // Robots may start on one node (a coarse grid's block holding two starts, plan/blocks.hpp):
   // each holds it from the start, and the shared node counts as overlap.
   bool shared_starts = false;
+  // More robots than C_l, with any distinct ids: the slot rule above. Off: ids in [0, C_l).
+  bool wide_teams = false;
 };
 
 inline constexpr int kPositionFeatures = 3;  // x, y, w
@@ -107,6 +112,7 @@ class CoverageEnv {
 
  private:
   bool isCandidate(int robot, int node) const;
+  void assignSlots();
   void applyCell(int robot, map::CellId cell);
   void advanceTurn();
 
@@ -118,6 +124,7 @@ class CoverageEnv {
   std::vector<int> ids_;
   std::vector<int> order_;              // robot indices in ascending id order
   std::vector<float> apf_;              // w per cell
+  std::vector<int> slot_;               // wide teams: slot_[r * m + k], robot k's slot as r sees it (-1: an obstacle)
   std::vector<std::uint8_t> member_;    // robots x cells
   std::vector<int> holders_;            // per cell
   std::vector<std::vector<int>> chosen_;
