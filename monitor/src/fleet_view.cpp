@@ -111,6 +111,7 @@ void FleetView::reject(MonitorRejection reason, const std::string& detail) {
 
 void FleetView::accepted(Clock::time_point now) {
   if (!first_accepted_) first_accepted_ = now;
+  last_accepted_ = now;
 }
 
 int FleetView::admit(std::uint64_t mission_hash, std::uint32_t robot_id, const char* what) {

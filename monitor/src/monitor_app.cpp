@@ -78,13 +78,15 @@ TerminalStyle terminalStyle() {
   return style;
 }
 
-// Every robot was heard and all of them have been silent (or left) for the dead-peer timeout.
-bool fleetGone(const FleetView& view, Clock::time_point now) {
+// Every robot was heard and all of them have been silent (or left) for the dead-peer timeout,
+// and nothing arrived for a heartbeat period: a robot's last progress and its leaving beat come
+// on different topics, so the beat can be taken in first.
+bool fleetGone(const FleetView& view, Clock::time_point now, std::chrono::milliseconds quiet) {
   for (const RobotView& r : view.robots()) {
     if (!r.heard) return false;
     if (!r.dead && view.alive(r, now) && r.state != agent::heartbeat_state::kLeaving) return false;
   }
-  return true;
+  return !view.lastAccepted() || now - *view.lastAccepted() >= quiet;
 }
 
 // Hands each received message to the view's handler of its type (the monitor reads no choices
@@ -169,10 +171,10 @@ struct Ending {
 
 // Whether the mission is over at `now`, and how: complete, past the deadline, or the fleet gone.
 std::optional<Ending> missionEnd(const FleetView& view, Clock::time_point now, Clock::time_point deadline,
-                                 int timeout_s) {
+                                 int timeout_s, std::chrono::milliseconds quiet) {
   if (view.complete() && view.allFinished()) return Ending{exit_status::kOk, "mission complete"};
   if (now >= deadline) return Ending{exit_status::kFailed, "timeout after " + std::to_string(timeout_s) + " s (--timeout)"};
-  if (fleetGone(view, now)) return Ending{exit_status::kFailed, "every robot has left or fallen silent"};
+  if (fleetGone(view, now, quiet)) return Ending{exit_status::kFailed, "every robot has left or fallen silent"};
   return std::nullopt;
 }
 
@@ -220,7 +222,10 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
       next_publish = now + std::chrono::milliseconds(500);
     }
     display.show(view, now);
-    if (const auto end = missionEnd(view, now, deadline, options.timeout_s)) return finish(*end, now);
+    if (const auto end = missionEnd(view, now, deadline, options.timeout_s,
+                                    std::chrono::milliseconds(mission.timing.heartbeat_period_ms))) {
+      return finish(*end, now);
+    }
   }
 }
 

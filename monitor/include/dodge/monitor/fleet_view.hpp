@@ -107,6 +107,8 @@ class FleetView {
   int plannedCount() const;
   // When the first message was accepted (the start of the mission as the monitor saw it).
   std::optional<Clock::time_point> firstAccepted() const { return first_accepted_; }
+  // When the latest message was accepted.
+  std::optional<Clock::time_point> lastAccepted() const { return last_accepted_; }
 
   // Coverage: the union of every robot's driven prefix of its current route, in mini-cells. A
   // plan replaced by a newer epoch takes its driven prefix with it (its progress restarts).
@@ -161,6 +163,7 @@ class FleetView {
   std::uint32_t newest_epoch_ = 0;
   bool replicas_agree_ = false;
   std::optional<Clock::time_point> first_accepted_;
+  std::optional<Clock::time_point> last_accepted_;
   agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds> rejected_;
   std::function<void(std::string_view)> log_;
   std::vector<ReplanView> replans_;
