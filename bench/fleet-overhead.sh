@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
-# The planning protocol's cost over real DDS: configs/missions/terrain-8.yaml (20x20 cells,
-# 8 robots, the shipped policy) planned RUNS times by 8 dodge-agent processes on localhost
-# (deploy/launch-local.sh, loopback profile, driving made instant), against the same plan by the
-# same protocol in one process on the in-memory bus (dodge_bench_fleet). Prints a Markdown row:
-#   | turns | one process: s, turns/s | DDS, 8 processes: median s, turns/s | ratio |
+# The planning protocol's cost over real DDS: MISSION (default configs/missions/terrain-8.yaml,
+# 20x20 cells, 8 robots, the shipped policy) planned RUNS times by one dodge-agent process per
+# robot on localhost (deploy/launch-local.sh, loopback profile, driving made instant), against
+# the same plan by the same protocol in one process on the in-memory bus (dodge_bench_fleet).
+# Prints a Markdown row:
+#   | turns | one process: s, turns/s | DDS, N processes: median s, turns/s | ratio |
 # where a turn is one robot's decision in one round (Algorithm 1) and the DDS time is robot 0's
 # "planned in" (all robots heard to full coverage on its replica).
-#   bench/fleet-overhead.sh [RUNS]   (default 5; build/release must be built)
+#   bench/fleet-overhead.sh [RUNS] [MISSION]   (default 5; build/release must be built)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DODGE_BUILD_DIR:-$root/build/release}"
 runs="${1:-5}"
+mission="$(realpath "${2:-$root/configs/missions/terrain-8.yaml}")"
+robots="$(grep -cE '^ *- *\{? *id:' "$mission")"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-"$build/bench/dodge_bench_fleet" --benchmark_format=json >"$work/inproc.json" 2>/dev/null
+DODGE_FLEET_MISSION="$mission" "$build/bench/dodge_bench_fleet" --benchmark_format=json >"$work/inproc.json" 2>/dev/null
 read -r inproc_ms turns < <(python3 - "$work/inproc.json" <<'PY'
 import json, sys
 b = json.load(open(sys.argv[1]))["benchmarks"][0]
@@ -24,7 +27,7 @@ PY
 
 times=()
 for run in $(seq "$runs"); do
-  bash "$root/deploy/launch-local.sh" 8 --mission "$root/configs/missions/terrain-8.yaml" --speed 1000000 \
+  bash "$root/deploy/launch-local.sh" "$robots" --mission "$mission" --speed 1000000 \
     --domain $((150 + run)) --out "$work/run-$run" >/dev/null 2>&1 || { echo "fleet-overhead: run $run failed (logs: $work/run-$run)" >&2; exit 1; }
   line="$(grep -h "planned in" "$work/run-$run/agent-0.log")"
   dds_turns="$(sed -E 's/.* s: ([0-9]+) turns.*/\1/' <<<"$line")"

@@ -1,9 +1,11 @@
 // The planning protocol without DDS: a whole fleet in one process on the in-memory bus, each
-// robot with its own PolicyChooser and the shipped policy, on configs/missions/terrain-8.yaml
-// (20x20 cells, 8 robots). bench/fleet-overhead.sh compares it with the same mission planned by
-// dodge-agent processes over real DDS, to give the protocol's network overhead as a ratio.
+// robot with its own PolicyChooser and the shipped policy, on $DODGE_FLEET_MISSION (default
+// configs/missions/terrain-8.yaml: 20x20 cells, 8 robots). bench/fleet-overhead.sh compares it
+// with the same mission planned by dodge-agent processes over real DDS, to give the protocol's
+// network overhead as a ratio. Counters: turns, and the replica's digest (the same plan).
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -19,8 +21,9 @@ namespace {
 using namespace dodge;
 
 void BM_FleetPlanInProcess(benchmark::State& state) {
-  const config::Mission mission =
-      config::loadMission(std::filesystem::path(DODGE_CONFIGS_DIR) / "missions" / "terrain-8.yaml");
+  const char* chosen = std::getenv("DODGE_FLEET_MISSION");
+  const config::Mission mission = config::loadMission(
+      chosen != nullptr ? std::filesystem::path(chosen) : std::filesystem::path(DODGE_CONFIGS_DIR) / "missions" / "terrain-8.yaml");
   const std::uint64_t hash = config::missionHash(mission);
   const auto loaded = std::make_shared<const policy::LoadedPolicy>(policy::loadPolicy(mission.policy));
   const int m = static_cast<int>(mission.robots.size());

@@ -16,7 +16,7 @@ gtest_discover_tests(dds_smoke_test DISCOVERY_TIMEOUT 60
 
 # Whole fleets: dodge-monitor and dodge-agent processes, a DDS domain per test.
 add_executable(fleet_test fleet_test.cpp)
-target_link_libraries(fleet_test PRIVATE dodge::config GTest::gtest GTest::gtest_main)
+target_link_libraries(fleet_test PRIVATE dodge::config dodge::policy GTest::gtest GTest::gtest_main)
 target_include_directories(fleet_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(fleet_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"

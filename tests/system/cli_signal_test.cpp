@@ -33,11 +33,13 @@ void expectEndedAtOnce(const std::vector<std::string>& args, int sig, const Temp
   EXPECT_EQ(*status, 128 + sig) << dodge.output();
 }
 
-// A 49x49 learned plan on one thread takes minutes, a bench of them longer.
+// A 49x49 learned plan at cell level on one thread takes minutes, a bench of them longer.
 TEST_P(DodgeSignals, EndALongPlanOrBenchAtOnce) {
   const TempDir dir;
-  expectEndedAtOnce({"plan", "--terrain", "49x49:1", "--robots", "8", "--planner", "dodge", "--threads", "1"}, GetParam(), dir);
-  expectEndedAtOnce({"bench", "table1", "--runs", "2", "--planners", "dodge", "--threads", "1", "--out", (dir.path() / "bench").string()},
+  expectEndedAtOnce({"plan", "--terrain", "49x49:1", "--robots", "8", "--planner", "dodge", "--threads", "1", "--block", "1"},
+                    GetParam(), dir);
+  expectEndedAtOnce({"bench", "table1", "--runs", "2", "--planners", "dodge", "--threads", "1", "--block", "1", "--out",
+                     (dir.path() / "bench").string()},
                     GetParam(), dir);
 }
 

@@ -24,6 +24,7 @@
 #include "child_process.hpp"
 #include "dds_domain.hpp"
 #include "dodge/config/mission.hpp"
+#include "dodge/policy/dodge_planner.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -165,14 +166,31 @@ void expectCompleteMission(Fleet& fleet, ChildProcess& monitor, std::vector<Chil
   EXPECT_GE(report["ratio"].get<double>(), 1.0);
 }
 
+// The yard plans on 2 x 2 blocks (auto); each robot's route is that of the single-process
+// learned planner's subarea on the same mission.
 TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
   Fleet fleet;
-  const std::string mission = fleet.write("yard-4.yaml", testMission("yard-4.yaml"));
+  const dodge::config::Mission yard = testMission("yard-4.yaml");
+  ASSERT_EQ(dodge::config::blockSize(yard), 2);
+  const std::string mission = fleet.write("yard-4.yaml", yard);
   ChildProcess& monitor = fleet.monitor(mission, 40);
   std::vector<ChildProcess*> agents;
   for (int id = 0; id < 4; ++id) agents.push_back(&fleet.agent(mission, id));
   expectCompleteMission(fleet, monitor, agents, 4, 45s);
-  EXPECT_EQ(fleet.report()["rejected_total"], 0) << fleet.logs();
+  const nlohmann::json report = fleet.report();
+  EXPECT_EQ(report["rejected_total"], 0) << fleet.logs();
+
+  dodge::policy::DodgeOptions options;
+  options.policy = yard.policy;
+  options.block = yard.planning.block;
+  options.gamma = yard.planning.gamma;
+  options.post_pass = yard.planning.post_pass;
+  std::vector<dodge::map::CellId> starts;
+  for (const auto& r : yard.robots) starts.push_back(yard.grid.id(r.cell));
+  const dodge::plan::Partition single = dodge::policy::DodgePlanner(options).plan({&yard.grid, starts, yard.planning.seed});
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    EXPECT_EQ(report["robots"][k]["route_length"].get<std::size_t>(), 4 * single.subareas[k].cells.size()) << "robot " << k;
+  }
 }
 
 TEST(Fleet, EightRobotsOnATerrainCoverItAllWithIdenticalReplicas) {
