@@ -111,6 +111,12 @@ class AgentRun {
           << " cells; domain " << options.domain << ", " << node_.transportSummary() << "; incarnation "
           << incarnation_;
     log_.line(hello.str());
+    if (!mission_.unreachable.empty()) {
+      int cells = 0;
+      for (const auto& r : mission_.unreachable) cells += r.cells;
+      log_.line(me_ + std::to_string(cells) + " free cells in " + std::to_string(mission_.unreachable.size()) +
+                " regions of the map cannot be reached from any start: left out of the plan");
+    }
   }
 
   // Until the mission ends for this robot; returns its exit status.

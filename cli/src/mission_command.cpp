@@ -8,6 +8,7 @@
 #include "dodge/core/error.hpp"
 #include "dodge/core/rng.hpp"
 #include "dodge/io/plan_json.hpp"
+#include "dodge/map/reachable.hpp"
 #include "dodge/map/terrain.hpp"
 
 namespace dodge::cli::detail {
@@ -42,7 +43,7 @@ int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std:
   if (args.value("--robots")) {
     const int robots = static_cast<int>(args.integer("--robots", 1, 20, 4));
     Rng rng(static_cast<std::uint64_t>(args.integer("--seed", 0, (1LL << 62), 1)));
-    const auto starts = map::drawStarts(mission.grid, robots, rng);
+    const auto starts = map::drawStarts(map::largestFreeRegion(mission.grid), robots, rng);
     mission.robots.clear();
     for (int k = 0; k < robots; ++k) mission.robots.push_back({k, mission.grid.cell(starts[static_cast<std::size_t>(k)])});
   }

@@ -151,6 +151,8 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
   record.robot_ids = s.robot_ids;
   record.starts = s.starts;
   record.metrics = plan::computeMetrics(s.grid, record.partition);
+  record.unreachable = s.unreachable;
+  record.unreachable_regions = s.unreachable_regions;
   record.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
   for (std::size_t k = 0; k < s.starts.size(); ++k) {
     record.routes.push_back({s.robot_ids[k], route::buildStcRoute(s.grid, record.partition.subareas[k].cells, s.starts[k])});
@@ -161,7 +163,8 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
 // The map, one line per robot and the metrics table; `block` is the learned planner's (0: none).
 void printPlan(std::ostream& out, const Scenario& s, const io::PlanRecord& record, int block) {
   out << "map: " << s.source << ", " << s.grid.rows() << "x" << s.grid.cols() << " cells, " << s.grid.freeCount()
-      << " free; planner " << record.planner
+      << (s.unreachable.empty() ? " free" : " free and reachable (" + std::to_string(s.unreachable.size()) + " unreachable left out)")
+      << "; planner " << record.planner
       << (block > 1 ? " on blocks of " + std::to_string(block) + "x" + std::to_string(block) + " cells"
                     : std::string(block == 1 ? " at cell level" : ""))
       << "; " << s.starts.size() << " robots\n\n";
@@ -176,6 +179,24 @@ void printPlan(std::ostream& out, const Scenario& s, const io::PlanRecord& recor
   }
   out << '\n';
   printMetricsTable(out, record.planner, record.metrics);
+}
+
+// The free cells left out because no start reaches them: how many, their area and the largest
+// regions, on stderr.
+void reportUnreachable(std::ostream& err, const Scenario& s) {
+  if (s.unreachable.empty()) return;
+  const double cell_m = 2.0 * s.grid.geometry().resolution;
+  char line[256];
+  std::snprintf(line, sizeof line, "dodge plan: %zu free cells (%.1f m2) in %zu regions cannot be reached from any start and are left out",
+                s.unreachable.size(), static_cast<double>(s.unreachable.size()) * cell_m * cell_m, s.unreachable_regions.size());
+  err << line << " (--strict refuses such a map); the largest:";
+  const std::size_t shown = std::min<std::size_t>(s.unreachable_regions.size(), 5);
+  for (std::size_t k = 0; k < shown; ++k) {
+    const map::FreeRegion& r = s.unreachable_regions[k];
+    err << (k == 0 ? " " : ", ") << r.cells << " cells in rows " << r.first.row << "-" << r.last.row << ", cols " << r.first.col << "-"
+        << r.last.col;
+  }
+  err << '\n';
 }
 
 // The files --out, --svg and --routes ask for.
@@ -202,13 +223,15 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   PlannerFlags flags = plannerFlags(kOwnOptions);
   flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg",
                        "--routes"});
-  flags.switches.insert("--help");
+  flags.switches.insert({"--help", "--strict"});
   const Args args("dodge plan", argv, flags.valued, flags.switches);
   if (args.has("--help")) {
     out << planHelp();
     return 0;
   }
   const Scenario s = loadScenario(args);
+  for (const std::string& w : s.warnings) err << "dodge plan: warning: " << w << '\n';
+  reportUnreachable(err, s);
   const auto planner = makePlanner(args);
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
   int block = 0;

@@ -63,6 +63,7 @@ Scenario loadScenario(const Args& args) {
                                           : map::parseTextMap(map::defaultMapText(), map::kDefaultMapName);
     s.source = m.source;
     s.grid = std::move(m.grid);
+    s.warnings = std::move(m.warnings);
     starts = std::move(m.starts);
     if (args.has("--starts")) {
       starts.clear();
@@ -72,7 +73,8 @@ Scenario loadScenario(const Args& args) {
     } else if (starts.empty()) {
       if (robots == 0) throw UsageError(s.source + ": the map marks no robot starts\nhint: give --robots N or --starts");
       Rng rng(seed);
-      const auto drawn = map::drawStarts(s.grid, robots, rng);
+      // In the largest free region, so that every robot can reach the others' cells.
+      const auto drawn = map::drawStarts(map::largestFreeRegion(s.grid), robots, rng);
       for (std::size_t k = 0; k < drawn.size(); ++k) starts.push_back({static_cast<int>(k), s.grid.cell(drawn[k])});
     }
   }
@@ -87,6 +89,14 @@ Scenario loadScenario(const Args& args) {
   for (const auto& st : starts) {
     s.robot_ids.push_back(st.id);
     s.starts.push_back(s.grid.id(st.cell));
+  }
+  if (!args.has("--strict")) {
+    map::ReachableArea area = map::reachableArea(s.grid, s.starts);
+    if (!area.unreachable.empty()) {
+      s.grid = std::move(area.grid);
+      s.unreachable = std::move(area.unreachable);
+      s.unreachable_regions = std::move(area.regions);
+    }
   }
   return s;
 }

@@ -8,24 +8,31 @@
 
 #include "dodge/core/args.hpp"
 #include "dodge/map/cell_grid.hpp"
+#include "dodge/map/reachable.hpp"
 
 namespace dodge::cli::detail {
 
 struct Scenario {
   std::string source;               // for messages and reports
-  map::CellGrid grid;
+  map::CellGrid grid;               // what is planned: without the free cells no start reaches (unless --strict)
   std::vector<int> robot_ids;       // robot_ids[k]: the id the map or user gave robot k
   std::vector<map::CellId> starts;  // starts[k]
+  std::vector<map::CellId> unreachable;  // free cells of the map left out, ascending
+  std::vector<map::FreeRegion> unreachable_regions;  // their regions, largest first
+  std::vector<std::string> warnings;     // from reading the map (map::LoadedMap::warnings)
 };
 
-// Options it reads: --map, --terrain, --robots, --starts, --seed.
+// Options it reads: --map, --terrain, --robots, --starts, --seed, --strict. Random starts go into
+// the largest free region; free cells no start reaches are left out of the grid and listed.
 inline const char* kScenarioHelp =
     "  --map FILE            ROS map (.yaml with a .pgm) or text map (.txt); default: the\n"
     "                        embedded yard map (configs/maps/yard.txt) with its 4 robots\n"
     "  --terrain RxC:SEED    generate an outdoor-like terrain instead (10% obstacles)\n"
     "  --robots N            robots to place at random (seeded) when the map marks none\n"
     "  --starts \"R,C;R,C..\"  start cells (row, col) of robots 0, 1, ...\n"
-    "  --seed S              seed for random starts and planners (default 1)\n";
+    "  --seed S              seed for random starts and planners (default 1)\n"
+    "  --strict              refuse a map with free cells no start can reach (default: plan\n"
+    "                        the reachable ones and report the rest)\n";
 
 Scenario loadScenario(const Args& args);
 

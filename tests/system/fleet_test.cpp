@@ -348,14 +348,28 @@ TEST(Drill, OneOfEightKilledWhileDrivingNeighboursReplan) {
   EXPECT_LT(report["replans"][0]["participants"].size(), 7U) << "neighbours only, not every survivor";
 }
 
-// On 2 x 2 blocks: the first plan and the re-plan both go over the wire as block choices.
-TEST(Drill, OneOfEightKilledWhileDrivingAllSurvivorsReplanOnBlocks) {
+// On 2 x 2 blocks: the first plan and the re-plan both go over the wire as block choices. The
+// robot leaves with SIGTERM: a SIGKILL drill on blocks too would add a run of Fast DDS 2.9's
+// lease-expiry assertion in a survivor that is exiting at the same moment (seen once here; the
+// SIGKILL drills above keep that case).
+TEST(Drill, ARobotLeavingWhileDrivingIsReplannedOnBlocksByAllSurvivors) {
   Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 40, 2);
+  ASSERT_TRUE(waitAlongRoute(*d.agents[2], 0.4, 40)) << d.fleet.logs();
+  d.agents[2]->signal(SIGTERM);
+  d.expectSurvived({2}, 128 + SIGTERM);
+  EXPECT_NE(d.fleet.logs().find("robots re-plan"), std::string::npos);
+  EXPECT_NE(d.fleet.logs().find("on 2x2 blocks"), std::string::npos) << d.fleet.logs();
+  const nlohmann::json report = d.fleet.report();
+  ASSERT_FALSE(report["replans"].empty());
+  EXPECT_EQ(report["replans"][0]["participants"].size(), 7U);
+}
+
+// The same with cell-level plans and a SIGKILL.
+TEST(Drill, OneOfEightKilledWhileDrivingAllSurvivorsReplan) {
+  Drill d("terrain-8.yaml", dodge::config::ReplanParticipants::all, 40);
   ASSERT_TRUE(waitAlongRoute(*d.agents[2], 0.4, 40)) << d.fleet.logs();
   d.agents[2]->signal(SIGKILL);
   d.expectSurvived({2}, 128 + SIGKILL);
-  EXPECT_NE(d.fleet.logs().find("robots re-plan"), std::string::npos);
-  EXPECT_NE(d.fleet.logs().find("on 2x2 blocks"), std::string::npos) << d.fleet.logs();
   const nlohmann::json report = d.fleet.report();
   ASSERT_FALSE(report["replans"].empty());
   EXPECT_EQ(report["replans"][0]["participants"].size(), 7U);

@@ -392,6 +392,15 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
   mission.terrain = map_entry.terrain;
   mission.grid = loadGrid(map_entry);
   mission.robots = checkStarts(mission.grid, robots);
+  // Free cells no robot can reach (outside the walls, closed rooms) are left out, as `dodge plan`
+  // does: every robot computes the same grid from the same file.
+  std::vector<map::CellId> starts;
+  for (const map::RobotStart& r : mission.robots) starts.push_back(mission.grid.id(r.cell));
+  map::ReachableArea area = map::reachableArea(mission.grid, starts);
+  if (!area.unreachable.empty()) {
+    mission.grid = std::move(area.grid);
+    mission.unreachable = std::move(area.regions);
+  }
   return mission;
 }
 

@@ -207,7 +207,7 @@ void requireList(const YAML::Node& node, std::size_t count, const Place& at, std
 // YamlMap
 
 YamlMap::YamlMap(const YAML::Node& node, std::span<const KeySpec> keys, std::string file, std::string path, Place at,
-                 std::string missing_hint)
+                 std::string missing_hint, bool ignore_unknown)
     : keys_(keys),
       file_(std::move(file)),
       path_(std::move(path)),
@@ -225,6 +225,12 @@ YamlMap::YamlMap(const YAML::Node& node, std::span<const KeySpec> keys, std::str
     const YAML::Node key = kv.first;
     if (!key.IsScalar()) fail(atNode(key), key_field, "expected one of " + knownKeys() + ", found " + describe(key));
     const std::string& name = key.Scalar();
+    if (std::find(names.begin(), names.end(), name) == names.end() && ignore_unknown) {
+      ignored_.push_back(name + " (line " + std::to_string(atNode(key).line) + ")");
+      ignored_names_.push_back(name);
+      ignored_lines_.push_back(static_cast<std::size_t>(atNode(key).line));
+      continue;
+    }
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       fail(atNode(key), key_field, "expected one of " + knownKeys() + ", found " + inQuotes(name),
            closestNameHint(name, names));
@@ -258,9 +264,18 @@ bool YamlMap::has(std::string_view key) const { return entries_.find(key) != ent
 const YAML::Node& YamlMap::value(std::string_view key) const {
   const auto it = entries_.find(key);
   if (it == entries_.end()) {
-    // A missing key has no mark of its own; its parent's place stands in.
-    fail(at_, field(key), "expected " + std::string(spec(key).expected) + ", found no '" + std::string(key) + "' key",
-         missing_hint_);
+    // A missing key has no mark of its own; its parent's place stands in. An ignored key that is
+    // a near miss of it is most likely a typo of it.
+    std::string hint = missing_hint_;
+    for (std::size_t k = 0; k < ignored_names_.size(); ++k) {
+      const std::string_view name(key);
+      if (!closestNameHint(ignored_names_[k], std::span<const std::string_view>(&name, 1)).empty()) {
+        hint = "line " + std::to_string(ignored_lines_[k]) + " has '" + ignored_names_[k] + "', ignored as unknown: did you mean '" +
+               std::string(key) + "'?";
+        break;
+      }
+    }
+    fail(at_, field(key), "expected " + std::string(spec(key).expected) + ", found no '" + std::string(key) + "' key", hint);
   }
   return it->second.value;
 }

@@ -35,6 +35,11 @@ nlohmann::json planToJson(const PlanRecord& r) {
     const map::Cell s = g.cell(r.starts[k]);
     subareas.push_back({{"robot", r.robot_ids[k]}, {"start", {s.row, s.col}}, {"cells", std::move(cells)}});
   }
+  nlohmann::json regions = nlohmann::json::array();
+  for (const map::FreeRegion& region : r.unreachable_regions) {
+    regions.push_back({{"cells", region.cells}, {"first", {region.first.row, region.first.col}}, {"last", {region.last.row, region.last.col}}});
+  }
+  const double cell_m = 2.0 * geo.resolution;
   return {{"planner", r.planner},
           {"map",
            {{"source", r.map_source},
@@ -44,7 +49,11 @@ nlohmann::json planToJson(const PlanRecord& r) {
             {"origin", {geo.origin_x, geo.origin_y, geo.origin_yaw}}}},
           {"metrics", metricsToJson(r.metrics)},
           {"subareas", std::move(subareas)},
-          {"routes", route::routesToJson(g, r.routes)}};
+          {"routes", route::routesToJson(g, r.routes)},
+          {"unreachable",
+           {{"cells", r.unreachable.size()},
+            {"m2", static_cast<double>(r.unreachable.size()) * cell_m * cell_m},
+            {"regions", std::move(regions)}}}};
 }
 
 void writeTextFile(const std::filesystem::path& path, const std::string& text) {

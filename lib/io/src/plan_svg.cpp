@@ -97,6 +97,7 @@ void PlanPicture::drawHeading() {
   std::snprintf(title, sizeof title, "%s: %d robots, ratio %.3f, overlap %.2f%%, %s", r_.planner.c_str(), m.robots,
                 m.ratio, 100.0 * m.overlap_rate, m.full_coverage ? "full coverage" : "INCOMPLETE");
   std::string heading = title;
+  if (!r_.unreachable.empty()) heading += ", " + std::to_string(r_.unreachable.size()) + " free cells unreachable (orange)";
   // A plan that was not timed here (the monitor's report) has no time to show.
   if (m.plan_seconds > 0.0) {
     std::snprintf(title, sizeof title, ", %.3f s", m.plan_seconds);
@@ -109,7 +110,9 @@ void PlanPicture::drawCells() {
   for (map::CellId id = 0; id < g_.size(); ++id) {
     const map::Cell c = g_.cell(id);
     std::string fill;
-    if (g_.blocked(id)) {
+    if (std::binary_search(r_.unreachable.begin(), r_.unreachable.end(), id)) {
+      fill = "#f2c48d";  // free on the map, but no robot can reach it
+    } else if (g_.blocked(id)) {
       fill = "#404040";
     } else if (owner_[static_cast<std::size_t>(id)] >= 0) {
       fill = robotColour(owner_[static_cast<std::size_t>(id)]);

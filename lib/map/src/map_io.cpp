@@ -237,7 +237,9 @@ class RosYaml {
  public:
   RosYaml(const std::string& text, const std::string& file)
       : yaml_(detail::parseYaml(text, file), kRosKeys, file, "", Place{file},
-              "a map_server YAML needs image, resolution, origin, occupied_thresh and free_thresh") {}
+              "a map_server YAML needs image, resolution, origin, occupied_thresh and free_thresh", true) {}
+
+  const std::vector<std::string>& ignoredKeys() const { return yaml_.ignoredKeys(); }
 
   RosMapSpec spec(const fs::path& yaml_dir) const {
     RosMapSpec spec;
@@ -377,7 +379,7 @@ class TextMapParser {
     // Resolution 0.5 m per mini-cell makes a cell 1 m, so cell coordinates read as metres.
     const GridGeometry geometry{
         .resolution = 0.5, .origin_x = 0.0, .origin_y = 0.0, .origin_yaw = 0.0, .image_rows = 2 * row_count};
-    LoadedMap map{CellGrid(row_count, col_count, std::move(blocked_), geometry), {}, source_};
+    LoadedMap map{CellGrid(row_count, col_count, std::move(blocked_), geometry), {}, source_, {}};
     for (const auto& [id, start] : starts_) map.starts.push_back({id, start.cell});
     return map;
   }
@@ -492,7 +494,13 @@ LoadedMap loadRosMap(const std::filesystem::path& yaml_path) {
                               .origin_y = spec.origin[1],
                               .origin_yaw = spec.origin[2],
                               .image_rows = image.height};
-  return {CellGrid::fromMiniCells(image.height, image.width, obstacleMask(image, spec), geometry), {}, file};
+  LoadedMap out{CellGrid::fromMiniCells(image.height, image.width, obstacleMask(image, spec), geometry), {}, file, {}};
+  if (!yaml.ignoredKeys().empty()) {
+    std::string keys;
+    for (const std::string& k : yaml.ignoredKeys()) keys += (keys.empty() ? "" : ", ") + k;
+    out.warnings.push_back(file + ": ignored keys that map_server does not read: " + keys);
+  }
+  return out;
 }
 
 LoadedMap loadTextMap(const std::filesystem::path& path) {

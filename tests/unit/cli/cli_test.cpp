@@ -226,6 +226,35 @@ TEST(Cli, HelpListsEveryRegisteredPlannerAndItsOptions) {
   EXPECT_EQ(dodge({"plan", "--planner", "voronoi", "--iterations", "5"}).status, 2);
 }
 
+// Free cells outside the walls and a closed room: planned is what the starts reach, the rest is
+// reported (stderr, plan.json, the picture); --strict refuses the map as before.
+TEST(Cli, FreeCellsNoStartReachesAreReportedAndLeftOut) {
+  const TempDir dir;
+  const std::string map = dir.write("site.txt",
+                                    ".#######\n"
+                                    ".#0...1#\n"
+                                    ".#######\n"
+                                    "..#..#..\n")
+                              .string();
+  const std::string json = (dir.path() / "plan.json").string();
+  const std::string svg = (dir.path() / "plan.svg").string();
+  const Result r = dodge({"plan", "--map", map, "--planner", "darp", "--out", json, "--svg", svg});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("9 free cells (9.0 m2) in 3 regions cannot be reached from any start and are left out"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the largest: 5 cells in rows 0-3, cols 0-1"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("5 free and reachable (9 unreachable left out)"), std::string::npos) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(plan["metrics"]["full_coverage"], true);
+  EXPECT_EQ(plan["metrics"]["coverable_cells"], 5);
+  EXPECT_EQ(plan["unreachable"]["cells"], 9);
+  EXPECT_EQ(plan["unreachable"]["regions"][0]["cells"], 5);
+  EXPECT_NE(slurp(svg).find("9 free cells unreachable (orange)"), std::string::npos);
+  const Result strict = dodge({"plan", "--map", map, "--planner", "darp", "--strict"});
+  EXPECT_EQ(strict.status, 1) << strict.err;
+  EXPECT_NE(strict.err.find("cannot be reached from any robot's start"), std::string::npos) << strict.err;
+}
+
 TEST(Cli, BenchWritesTheReportTablesAndCharts) {
   const TempDir dir;
   const Result r = dodge({"bench", "table1", "--runs", "2", "--size", "6x6", "--robots", "2,3", "--planners", "voronoi,mfc,dodge",

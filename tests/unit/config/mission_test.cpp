@@ -524,6 +524,16 @@ TEST(MissionOptionsErrorTest, KeepOverlapAndBalanceAreTrueOrFalse) {
             "mission.yaml:9:12: planning.balance: expected true or false, found 'even'");
 }
 
+// Free cells no start reaches are left out of the mission's grid and listed, as in `dodge plan`.
+TEST(MissionTest, FreeCellsNoStartReachesAreLeftOut) {
+  const TempDir dir;
+  dir.write("site.txt", ".###\n.#..\n.###\n");
+  const Mission m = parseMission("map: {file: site.txt}\nrobots: [{id: 0, start: {cell: [1, 2]}}]\n", "m.yaml", dir.path());
+  EXPECT_EQ(m.grid.freeCount(), 2);
+  ASSERT_EQ(m.unreachable.size(), 1U);
+  EXPECT_EQ(m.unreachable[0].cells, 3);
+}
+
 TEST(MissionOptionsErrorTest, BlockIsAutoOrAnIntegerInOneTo4096) {
   EXPECT_EQ(missionError(withRest("planning:\n  block: 0\n")),
             "mission.yaml:9:10: planning.block: expected auto or an integer in 1..4096 (cells), found '0'");

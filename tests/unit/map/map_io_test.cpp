@@ -168,19 +168,21 @@ TEST(RosYamlErrorTest, EmptyFileIsAnEmptyDocument) {
                                                        std::string(kAllKeys) + ", found an empty document");
 }
 
-TEST(RosYamlErrorTest, UnknownKeyIsRejectedWithTheKnownOnes) {
+// map_server ignores keys it does not read (map_type in the navigation stack's own maps); so do
+// we, with a warning naming them. A misspelt key still fails, as the key it should have been.
+TEST(RosYamlErrorTest, AMisspeltKeyFailsAsTheMissingOneWithAHint) {
   EXPECT_EQ(inputError([] { loadRosMap(dataPath("bad_unknown_key.yaml")); }),
-            dataPath("bad_unknown_key.yaml") + ":4:1: key: expected one of " + std::string(kAllKeys) +
-                ", found 'occupied_threshold'\nhint: did you mean 'occupied_thresh'?");
+            dataPath("bad_unknown_key.yaml") + ": occupied_thresh: expected a number in [0, 1], found no 'occupied_thresh' key\n"
+                                               "hint: line 4 has 'occupied_threshold', ignored as unknown: did you mean 'occupied_thresh'?");
 }
 
-TEST(RosYamlErrorTest, UnknownKeyFarFromAnyGetsNoHint) {
+TEST(RosMapTest, UnknownKeysAreIgnoredWithAWarning) {
   const TempDir dir;
-  const std::string message =
-      inputError([&] { loadRosMap(dir.writeYaml(dataPath("room.pgm"), "colour_of_the_walls: red\n")); });
-  EXPECT_THAT(message, HasSubstr("map.yaml:2:1: key: expected one of "));
-  EXPECT_THAT(message, HasSubstr("found 'colour_of_the_walls'"));
-  EXPECT_THAT(message, Not(HasSubstr("hint:")));
+  const LoadedMap m =
+      loadRosMap(dir.writeYaml(dataPath("room.pgm"), std::string(TempDir::kGoodKeys) + "map_type: occupancy\ncolour_of_the_walls: red\n"));
+  EXPECT_GT(m.grid.freeCount(), 0);
+  ASSERT_EQ(m.warnings.size(), 1U);
+  EXPECT_THAT(m.warnings[0], HasSubstr("map.yaml: ignored keys that map_server does not read: map_type (line 6), colour_of_the_walls (line 7)"));
 }
 
 TEST(RosYamlErrorTest, DuplicateKeyNamesBothLines) {

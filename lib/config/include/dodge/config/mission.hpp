@@ -57,6 +57,7 @@
 
 #include "dodge/map/cell_grid.hpp"
 #include "dodge/map/map_io.hpp"
+#include "dodge/map/reachable.hpp"
 #include "dodge/map/terrain.hpp"
 #include "dodge/plan/post_pass.hpp"
 
@@ -95,7 +96,8 @@ struct Mission {
   std::string source;                       // the mission file, for messages
   std::filesystem::path map_file;           // resolved map.file; empty for a generated terrain
   std::optional<map::TerrainSpec> terrain;  // map.terrain (robots 0: the starts are the mission's)
-  map::CellGrid grid;                       // the loaded or generated map
+  map::CellGrid grid;                       // the loaded or generated map, without the free cells no start reaches
+  std::vector<map::FreeRegion> unreachable; // those cells' regions (map::reachableArea), largest first
   std::vector<map::RobotStart> robots;      // sorted by id; starts checked against `grid`
   std::filesystem::path policy;             // resolved; defaultPolicyPath() when not given
   PlanningOptions planning;

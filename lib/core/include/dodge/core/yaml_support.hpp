@@ -94,8 +94,13 @@ class YamlMap {
   // "robots[2].start", so its keys read "map.file". `at` is where the map as a whole is reported
   // (a missing key, an empty value): the file for the document, the parent's key otherwise.
   // `missing_hint` is the hint line under a missing key's message. `keys` must outlive the YamlMap.
+  // With `ignore_unknown`, unknown keys are kept aside (ignoredKeys) instead of failing: files
+  // of other tools (a navigation stack's map YAML) may carry keys we do not read.
   YamlMap(const YAML::Node& node, std::span<const KeySpec> keys, std::string file, std::string path, Place at,
-          std::string missing_hint = {});
+          std::string missing_hint = {}, bool ignore_unknown = false);
+
+  // The unknown keys met with ignore_unknown, as "name (line N)", in file order.
+  const std::vector<std::string>& ignoredKeys() const { return ignored_; }
 
   const std::string& file() const { return file_; }
   const Place& place() const { return at_; }
@@ -136,6 +141,9 @@ class YamlMap {
   Place at_;
   std::string missing_hint_;
   std::map<std::string, Entry, std::less<>> entries_;
+  std::vector<std::string> ignored_;
+  std::vector<std::string> ignored_names_;  // the same keys, bare
+  std::vector<std::size_t> ignored_lines_;
 };
 
 }  // namespace dodge::detail

@@ -3,7 +3,9 @@
 //   planner, map {source, rows, cols, resolution, origin}, metrics {ideal_max, max, min, ratio,
 //   overlap_cells, overlap_rate, uncovered_cells, full_coverage, plan_seconds, robots,
 //   coverable_cells}, subareas [{robot, start [row, col], cells [[row, col], ...]}],
-//   routes (route::routesToJson).
+//   routes (route::routesToJson), unreachable {cells, m2, regions [{cells, first [row, col],
+//   last [row, col]}]}: free cells of the map no start reaches, left out of the plan (the
+//   metrics are over the reachable area).
 
 #include <filesystem>
 #include <string>
@@ -12,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dodge/map/cell_grid.hpp"
+#include "dodge/map/reachable.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
 #include "dodge/route/waypoints.hpp"
@@ -29,6 +32,8 @@ struct PlanRecord {
   plan::Partition partition;         // subareas[k]
   std::vector<route::RobotRoute> routes;
   plan::Metrics metrics;
+  std::vector<map::CellId> unreachable;            // free cells of the map left out, ascending
+  std::vector<map::FreeRegion> unreachable_regions;  // their regions, largest first
 };
 
 nlohmann::json metricsToJson(const plan::Metrics& metrics);

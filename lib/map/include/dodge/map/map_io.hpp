@@ -2,7 +2,8 @@
 // Loading and saving maps.
 // - ROS map_server maps: a YAML file (image, resolution, origin, negate, occupied_thresh,
 //   free_thresh, mode) with a PGM image (P5 binary or P2 ASCII), the format robotics teams
-//   already have. Each pixel is a mini-cell; unknown pixels count as obstacles. In raw mode a
+//   already have. Each pixel is a mini-cell; unknown pixels count as obstacles. Keys map_server
+//   does not read either (map_type, ...) are ignored with a warning, as map_server ignores them. In raw mode a
 //   pixel is free only when its value is 0, whatever negate says (as nav2's map_server reads it).
 // - Plain-text maps for tests and quick experiments: one character per CELL, '.' free, '#'
 //   obstacle, a digit or letter a free cell holding that robot's start ('0'-'9' are ids 0-9,
@@ -29,6 +30,7 @@ struct LoadedMap {
   CellGrid grid;
   std::vector<RobotStart> starts;  // sorted by id; empty unless the map marks starts
   std::string source;              // the file it came from, for messages
+  std::vector<std::string> warnings;  // what was read but ignored (unknown keys of a map YAML)
 };
 
 // Picks the loader by extension: .yaml/.yml -> ROS map, anything else -> text map.
