@@ -33,7 +33,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_map})
 configure_file(map/src/default_map.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_map.cpp @ONLY)
 dodge_add_library(NAME map
   SOURCES ${CMAKE_CURRENT_BINARY_DIR}/default_map.cpp map/src/cell_grid.cpp map/src/cell_graph.cpp
-          map/src/map_io.cpp map/src/terrain.cpp map/src/reachable.cpp
+          map/src/map_io.cpp map/src/terrain.cpp map/src/reachable.cpp map/src/footprint.cpp
   PUBLIC dodge::core)
 
 # Spanning Tree Coverage routes and their waypoints.

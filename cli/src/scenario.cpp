@@ -43,6 +43,9 @@ std::vector<map::Cell> parseStarts(const std::string& text) {
 
 Scenario loadScenario(const Args& args) {
   if (args.has("--map") && args.has("--terrain")) throw UsageError("--map and --terrain: give one, not both");
+  map::Footprint footprint;
+  footprint.tool_width = args.has("--tool-width") ? args.positive("--tool-width", 0.0) : 0.0;
+  footprint.radius = args.number("--robot-radius", 0.0, 1e6, 0.0);
   const auto seed = static_cast<std::uint64_t>(args.integer("--seed", 0, (1LL << 62), 1));
   const int robots = static_cast<int>(args.integer("--robots", 1, 10000, 0));
 
@@ -55,12 +58,16 @@ Scenario loadScenario(const Args& args) {
       spec.robots = robots;
     }
     map::Terrain t = map::generateTerrain(spec);
-    s.source = "terrain " + *spec_text;
-    s.grid = std::move(t.grid);
-    for (std::size_t k = 0; k < t.starts.size(); ++k) starts.push_back({static_cast<int>(k), s.grid.cell(t.starts[k])});
+    map::LoadedMap m{std::move(t.grid), {}, "terrain " + *spec_text, {}};
+    for (std::size_t k = 0; k < t.starts.size(); ++k) m.starts.push_back({static_cast<int>(k), m.grid.cell(t.starts[k])});
+    m = map::withFootprint(m, footprint);
+    s.source = m.source;
+    s.grid = std::move(m.grid);
+    starts = std::move(m.starts);
   } else {
-    map::LoadedMap m = args.has("--map") ? map::loadMap(*args.value("--map"))
-                                          : map::parseTextMap(map::defaultMapText(), map::kDefaultMapName);
+    map::LoadedMap m = args.has("--map")
+                           ? map::loadMap(*args.value("--map"), footprint)
+                           : map::withFootprint(map::parseTextMap(map::defaultMapText(), map::kDefaultMapName), footprint);
     s.source = m.source;
     s.grid = std::move(m.grid);
     s.warnings = std::move(m.warnings);

@@ -22,7 +22,8 @@ struct Scenario {
   std::vector<std::string> warnings;     // from reading the map (map::LoadedMap::warnings)
 };
 
-// Options it reads: --map, --terrain, --robots, --starts, --seed, --strict. Random starts go into
+// Options it reads: --map, --terrain, --robots, --starts, --seed, --strict, --tool-width,
+// --robot-radius (map::Footprint; --starts are cells of the resampled grid). Random starts go into
 // the largest free region; free cells no start reaches are left out of the grid and listed.
 inline const char* kScenarioHelp =
     "  --map FILE            ROS map (.yaml with a .pgm) or text map (.txt); default: the\n"
@@ -32,7 +33,10 @@ inline const char* kScenarioHelp =
     "  --starts \"R,C;R,C..\"  start cells (row, col) of robots 0, 1, ...\n"
     "  --seed S              seed for random starts and planners (default 1)\n"
     "  --strict              refuse a map with free cells no start can reach (default: plan\n"
-    "                        the reachable ones and report the rest)\n";
+    "                        the reachable ones and report the rest)\n"
+    "  --tool-width M        metres one pass covers: the map is resampled so that a mini-cell\n"
+    "                        is M wide (default: a pixel per mini-cell)\n"
+    "  --robot-radius M      obstacles inflated by M metres first, so the robot fits\n";
 
 Scenario loadScenario(const Args& args);
 

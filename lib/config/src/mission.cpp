@@ -40,7 +40,7 @@ constexpr double kTerrainObstacles = 0.1;
 // ---------------------------------------------------------------------------------------------
 // The schema (mission.hpp documents every key with its default)
 
-constexpr std::array<KeySpec, 7> kMissionKeys{{
+constexpr std::array<KeySpec, 8> kMissionKeys{{
     {"map", "a map with exactly one of file, terrain"},
     {"robots", "a list of robots, each {id, start}"},
     {"policy", "a policy file name"},
@@ -48,6 +48,7 @@ constexpr std::array<KeySpec, 7> kMissionKeys{{
     {"timing", "a map with keys heartbeat_period_ms, dead_after_ms, start_timeout_s"},
     {"execution", "a map with keys speed_cells_per_s"},
     {"replan", "a map with keys participants"},
+    {"robot", "a map with keys tool_width_m, radius_m"},
 }};
 constexpr std::array<KeySpec, 2> kMapKeys{{
     {"file", "a map file name (a ROS map .yaml or a text map)"},
@@ -87,6 +88,10 @@ constexpr std::array<KeySpec, 1> kReplanKeys{{
     {"participants", "one of neighbours, all"},
 }};
 constexpr std::array<std::string_view, 2> kParticipants{"neighbours", "all"};
+constexpr std::array<KeySpec, 2> kRobotSizeKeys{{
+    {"tool_width_m", "a positive number (metres)"},
+    {"radius_m", "a number of 0 or more (metres)"},
+}};
 
 // ---------------------------------------------------------------------------------------------
 // Reading the sections
@@ -272,6 +277,20 @@ TimingOptions readTiming(const YamlMap& top) {
   return timing;
 }
 
+map::Footprint readRobotSize(const YamlMap& top) {
+  const YamlMap section = readSection(top, "robot", kRobotSizeKeys);
+  map::Footprint f;
+  if (section.has("tool_width_m")) {
+    f.tool_width = section.number("tool_width_m");
+    if (!(f.tool_width > 0.0)) section.failValue("tool_width_m");
+  }
+  if (section.has("radius_m")) {
+    f.radius = section.number("radius_m");
+    if (!(f.radius >= 0.0)) section.failValue("radius_m");
+  }
+  return f;
+}
+
 ExecutionOptions readExecution(const YamlMap& top) {
   const YamlMap section = readSection(top, "execution", kExecutionKeys);
   ExecutionOptions execution;
@@ -301,13 +320,13 @@ ReplanOptions readReplan(const YamlMap& top) {
 // ---------------------------------------------------------------------------------------------
 // The map and the starts
 
-map::CellGrid loadGrid(const MapEntry& entry) {
+map::CellGrid loadGrid(const MapEntry& entry, const map::Footprint& footprint) {
   if (!entry.file.empty()) {
     detail::requireFile(entry.file, entry.at, "map.file");
-    return map::loadMap(entry.file).grid;  // its errors name the map file; its start marks are ignored
+    return map::loadMap(entry.file, footprint).grid;  // its errors name the map file; its start marks are ignored
   }
   try {
-    return map::generateTerrain(*entry.terrain).grid;
+    return map::withFootprint({map::generateTerrain(*entry.terrain).grid, {}, "map.terrain", {}}, footprint).grid;
   } catch (const UsageError& e) {
     fail(entry.at, "map.terrain",
          "expected a terrain that can be generated, found that it cannot: " + std::string(e.what()));
@@ -390,7 +409,8 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
 
   mission.map_file = map_entry.file;
   mission.terrain = map_entry.terrain;
-  mission.grid = loadGrid(map_entry);
+  mission.footprint = readRobotSize(top);
+  mission.grid = loadGrid(map_entry, mission.footprint);
   mission.robots = checkStarts(mission.grid, robots);
   // Free cells no robot can reach (outside the walls, closed rooms) are left out, as `dodge plan`
   // does: every robot computes the same grid from the same file.
@@ -454,6 +474,9 @@ std::uint64_t missionHash(const Mission& mission) {
   h.f64(mission.execution.speed_cells_per_s);
   h.text("replan");
   h.text(toString(mission.replan.participants));
+  h.text("robot");
+  h.f64(mission.footprint.tool_width);
+  h.f64(mission.footprint.radius);
   return h.value();
 }
 
@@ -510,6 +533,12 @@ std::string formatMission(const Mission& mission) {
       << "}\n";
   out << "execution: {speed_cells_per_s: " << exactNumber(mission.execution.speed_cells_per_s) << "}\n";
   out << "replan: {participants: " << toString(mission.replan.participants) << "}\n";
+  if (mission.footprint.any()) {
+    out << "robot: {";
+    if (mission.footprint.tool_width > 0.0) out << "tool_width_m: " << exactNumber(mission.footprint.tool_width) << (mission.footprint.radius > 0.0 ? ", " : "");
+    if (mission.footprint.radius > 0.0) out << "radius_m: " << exactNumber(mission.footprint.radius);
+    out << "}\n";
+  }
   return out.str();
 }
 

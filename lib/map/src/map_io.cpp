@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -478,12 +479,12 @@ std::string yamlText(const CellGrid& grid, const std::string& image_name) {
 // ---------------------------------------------------------------------------------------------
 // Public API
 
-LoadedMap loadMap(const std::filesystem::path& path) {
+LoadedMap loadMap(const std::filesystem::path& path, const Footprint& footprint) {
   const std::string ext = lowerCase(path.extension().string());
-  return ext == ".yaml" || ext == ".yml" ? loadRosMap(path) : loadTextMap(path);
+  return ext == ".yaml" || ext == ".yml" ? loadRosMap(path, footprint) : withFootprint(loadTextMap(path), footprint);
 }
 
-LoadedMap loadRosMap(const std::filesystem::path& yaml_path) {
+LoadedMap loadRosMap(const std::filesystem::path& yaml_path, const Footprint& footprint) {
   const std::string file = yaml_path.string();
   const RosYaml yaml(readFile(yaml_path, Place{file}, "file"), file);
   const RosMapSpec spec = yaml.spec(yaml_path.parent_path());
@@ -494,7 +495,9 @@ LoadedMap loadRosMap(const std::filesystem::path& yaml_path) {
                               .origin_y = spec.origin[1],
                               .origin_yaw = spec.origin[2],
                               .image_rows = image.height};
-  LoadedMap out{CellGrid::fromMiniCells(image.height, image.width, obstacleMask(image, spec), geometry), {}, file, {}};
+  MiniCellMask mask{image.height, image.width, obstacleMask(image, spec), geometry};
+  if (footprint.any()) mask = applyFootprint(mask, footprint, file);
+  LoadedMap out{CellGrid::fromMiniCells(mask.rows, mask.cols, mask.obstacle, mask.geometry), {}, file, {}};
   if (!yaml.ignoredKeys().empty()) {
     std::string keys;
     for (const std::string& k : yaml.ignoredKeys()) keys += (keys.empty() ? "" : ", ") + k;
@@ -509,6 +512,25 @@ LoadedMap loadTextMap(const std::filesystem::path& path) {
 }
 
 LoadedMap parseTextMap(std::string_view text, std::string_view source) { return TextMapParser(source).parse(text); }
+
+LoadedMap withFootprint(const LoadedMap& map, const Footprint& footprint) {
+  if (!footprint.any()) return map;
+  const MiniCellMask mask = applyFootprint(miniCellsOf(map.grid), footprint, map.source);
+  LoadedMap out{CellGrid::fromMiniCells(mask.rows, mask.cols, mask.obstacle, mask.geometry), {}, map.source, map.warnings};
+  for (const RobotStart& s : map.starts) {
+    const WorldPoint p = map.grid.cellCentre(s.cell);
+    const Cell c = out.grid.cellAt(p);
+    if (!out.grid.inside(c) || out.grid.blocked(out.grid.id(c))) {
+      std::ostringstream pose;
+      pose << "[" << p.x << ", " << p.y << "]";
+      fail(Place{map.source}, "start", "robot " + std::to_string(s.id) + " at pose " + pose.str() + ": expected a free cell with the robot's footprint, found " +
+           (out.grid.inside(c) ? "cell " + cellText(c) + " blocked" : std::string("no cell")),
+           "a smaller robot radius or tool width, or another start");
+    }
+    out.starts.push_back({s.id, c});
+  }
+  return out;
+}
 
 void saveRosMap(const CellGrid& grid, const std::filesystem::path& yaml_path) {
   if (grid.size() == 0) throw std::invalid_argument("saveRosMap: the grid has no cells");

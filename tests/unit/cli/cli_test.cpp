@@ -255,6 +255,24 @@ TEST(Cli, FreeCellsNoStartReachesAreReportedAndLeftOut) {
   EXPECT_NE(strict.err.find("cannot be reached from any robot's start"), std::string::npos) << strict.err;
 }
 
+// --tool-width resamples the map: a 40x40-cell terrain of 0.5 m pixels with a 1 m tool is
+// 20x20 cells of 2 m, and the plan's waypoints are 1 m apart.
+TEST(Cli, ToolWidthResamplesTheMap) {
+  const TempDir dir;
+  const std::string map = (dir.path() / "site.yaml").string();
+  ASSERT_EQ(dodge({"terrain", "--terrain", "40x40:7", "--robots", "4", "--out", map}).status, 0);
+  const std::string json = (dir.path() / "plan.json").string();
+  const Result r = dodge({"plan", "--map", map, "--robots", "4", "--planner", "darp", "--tool-width", "1", "--out", json});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(", 20x20 cells, "), std::string::npos) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(plan["map"]["resolution"], 1.0);
+  EXPECT_EQ(plan["metrics"]["full_coverage"], true);
+  const Result bad = dodge({"plan", "--map", map, "--robots", "4", "--tool-width", "0.2"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("tool width: expected at least the map's resolution, 0.5 m, found 0.2 m"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, BenchWritesTheReportTablesAndCharts) {
   const TempDir dir;
   const Result r = dodge({"bench", "table1", "--runs", "2", "--size", "6x6", "--robots", "2,3", "--planners", "voronoi,mfc,dodge",

@@ -275,7 +275,7 @@ TEST(MissionErrorTest, SyntaxErrorNamesTheFileLineAndColumn) {
 }
 
 TEST(MissionErrorTest, TopLevelMustBeAMap) {
-  constexpr std::string_view kKeys = "map, robots, policy, planning, timing, execution, replan";
+  constexpr std::string_view kKeys = "map, robots, policy, planning, timing, execution, replan, robot";
   EXPECT_EQ(missionError("- map\n- robots\n"),
             "mission.yaml:1:1: top level: expected a map with keys " + std::string(kKeys) + ", found a list");
   EXPECT_EQ(missionError("# only a comment\n"),
@@ -284,7 +284,7 @@ TEST(MissionErrorTest, TopLevelMustBeAMap) {
 
 TEST(MissionErrorTest, UnknownKeyGetsADidYouMeanHint) {
   EXPECT_EQ(missionError(withRest("replans: {participants: all}\n")),
-            "mission.yaml:8:1: key: expected one of map, robots, policy, planning, timing, execution, replan, found "
+            "mission.yaml:8:1: key: expected one of map, robots, policy, planning, timing, execution, replan, robot, found "
             "'replans'\nhint: did you mean 'replan'?");
 }
 
@@ -532,6 +532,23 @@ TEST(MissionTest, FreeCellsNoStartReachesAreLeftOut) {
   EXPECT_EQ(m.grid.freeCount(), 2);
   ASSERT_EQ(m.unreachable.size(), 1U);
   EXPECT_EQ(m.unreachable[0].cells, 3);
+}
+
+// robot.tool_width_m resamples the map (a text map's cells are 1 m: 2 m mini-cells halve each
+// side); the start is a cell of the resampled grid.
+TEST(MissionTest, TheRobotsToolWidthResamplesTheMap) {
+  const TempDir dir;
+  dir.write("field.txt", "........\n........\n........\n........\n");
+  const Mission m = parseMission("map: {file: field.txt}\nrobots: [{id: 0, start: {cell: [1, 1]}}]\nrobot: {tool_width_m: 1.0, radius_m: 0.25}\n",
+                                 "m.yaml", dir.path());
+  EXPECT_EQ(m.grid.rows(), 2);
+  EXPECT_EQ(m.grid.cols(), 4);
+  EXPECT_DOUBLE_EQ(m.footprint.tool_width, 1.0);
+  EXPECT_DOUBLE_EQ(m.grid.geometry().resolution, 1.0);
+  const Mission again = parseMission(formatMission(m), "again.yaml", dir.path());
+  EXPECT_EQ(missionHash(again), missionHash(m));
+  EXPECT_EQ(missionError(withRest("robot: {tool_width_m: 0}\n")),
+            "mission.yaml:8:23: robot.tool_width_m: expected a positive number (metres), found '0'");
 }
 
 TEST(MissionOptionsErrorTest, BlockIsAutoOrAnIntegerInOneTo4096) {

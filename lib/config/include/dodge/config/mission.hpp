@@ -40,6 +40,11 @@
 //   replan:                    # optional
 //     participants: neighbours #   who re-plans when a robot dies: neighbours (the dead robot's
 //                              #   neighbours) or all (every survivor)
+//   robot:                     # optional: the robot's size (map/footprint.hpp); absent, a map
+//     tool_width_m: 0.5        #   pixel is a mini-cell. A positive number: the map is resampled
+//                              #   so that a mini-cell is this wide (start cells are then cells
+//                              #   of the resampled grid; poses are taken to them)
+//     radius_m: 0.3            #   0 or more: obstacles are inflated by it first
 //
 // An optional section left empty (`timing:` with nothing under it) takes all its defaults.
 // Starts come from the mission only: a text map's start marks are ignored. Every key is checked;
@@ -104,6 +109,7 @@ struct Mission {
   TimingOptions timing;
   ExecutionOptions execution;
   ReplanOptions replan;
+  map::Footprint footprint;                 // robot.tool_width_m, robot.radius_m (0: none); the grid has it applied
 };
 
 // Reads and checks a mission file; relative paths in it are taken from its folder.

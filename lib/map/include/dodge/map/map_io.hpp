@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dodge/map/cell_grid.hpp"
+#include "dodge/map/footprint.hpp"
 
 namespace dodge::map {
 
@@ -33,9 +34,14 @@ struct LoadedMap {
   std::vector<std::string> warnings;  // what was read but ignored (unknown keys of a map YAML)
 };
 
-// Picks the loader by extension: .yaml/.yml -> ROS map, anything else -> text map.
-LoadedMap loadMap(const std::filesystem::path& path);
-LoadedMap loadRosMap(const std::filesystem::path& yaml_path);
+// Picks the loader by extension: .yaml/.yml -> ROS map, anything else -> text map. With a
+// footprint (footprint.hpp) the map is inflated and resampled to the tool width; a text map's
+// starts move to the cell holding their world position (InputError naming the robot and the
+// pose when that cell is blocked).
+LoadedMap loadMap(const std::filesystem::path& path, const Footprint& footprint = {});
+LoadedMap loadRosMap(const std::filesystem::path& yaml_path, const Footprint& footprint = {});
+// A loaded map with a footprint applied (text maps: their cells' mini-cells are the pixels).
+LoadedMap withFootprint(const LoadedMap& map, const Footprint& footprint);
 LoadedMap loadTextMap(const std::filesystem::path& path);
 // Parses text-map contents; `source` names them in messages.
 LoadedMap parseTextMap(std::string_view text, std::string_view source);
