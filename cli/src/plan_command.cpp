@@ -221,7 +221,7 @@ void writeRequestedFiles(std::ostream& out, const Args& args, const Scenario& s,
 
 int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   PlannerFlags flags = plannerFlags(kOwnOptions);
-  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg", "--tool-width", "--robot-radius",
+  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg", "--tool-width", "--robot-radius", "--start-poses",
                        "--routes"});
   flags.switches.insert({"--help", "--strict"});
   const Args args("dodge plan", argv, flags.valued, flags.switches);

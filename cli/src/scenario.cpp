@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "dodge/core/error.hpp"
@@ -19,6 +20,44 @@ int parseCoordinate(std::string_view s, const std::string& entry) {
     throw UsageError("--starts: '" + entry + "': expected ROW,COL with whole numbers, found '" + std::string(s) + "'");
   }
   return v;
+}
+
+double parseMetres(std::string_view s, const std::string& entry) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v)) {
+    throw UsageError("--start-poses: '" + entry + "': expected X,Y in metres, found '" + std::string(s) + "'");
+  }
+  return v;
+}
+
+// "X,Y;X,Y" world poses to the cells holding them; each must be a free cell of `grid`.
+std::vector<map::RobotStart> startsFromPoses(const std::string& text, const map::CellGrid& grid) {
+  std::string normalised = text;
+  for (char& ch : normalised) {
+    if (ch == ';') ch = ' ';
+  }
+  std::istringstream in(normalised);
+  std::vector<map::RobotStart> starts;
+  std::string entry;
+  while (in >> entry) {
+    const auto comma = entry.find(',');
+    if (comma == std::string::npos) throw UsageError("--start-poses: '" + entry + "': expected X,Y");
+    const map::WorldPoint p{parseMetres(std::string_view(entry).substr(0, comma), entry),
+                            parseMetres(std::string_view(entry).substr(comma + 1), entry)};
+    const map::Cell c = grid.cellAt(p);
+    const int robot = static_cast<int>(starts.size());
+    if (!grid.inside(c)) {
+      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + entry + "] is off the map");
+    }
+    if (grid.blocked(grid.id(c))) {
+      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + entry + "] is in cell " + map::cellText(c) +
+                       ", an obstacle or unknown cell (or too close to one for the robot's radius)");
+    }
+    starts.push_back({robot, c});
+  }
+  if (starts.empty()) throw UsageError("--start-poses: expected at least one X,Y, found '" + text + "'");
+  return starts;
 }
 
 }  // namespace
@@ -53,7 +92,7 @@ Scenario loadScenario(const Args& args) {
   std::vector<map::RobotStart> starts;
   if (const auto spec_text = args.value("--terrain")) {
     map::TerrainSpec spec = map::parseTerrainSpec(*spec_text, "--terrain");
-    if (!args.has("--starts")) {
+    if (!args.has("--starts") && !args.has("--start-poses")) {
       if (robots == 0) throw UsageError("--terrain: needs --robots N or --starts");
       spec.robots = robots;
     }
@@ -72,7 +111,7 @@ Scenario loadScenario(const Args& args) {
     s.grid = std::move(m.grid);
     s.warnings = std::move(m.warnings);
     starts = std::move(m.starts);
-    if (args.has("--starts")) {
+    if (args.has("--starts") || args.has("--start-poses")) {
       starts.clear();
     } else if (robots > 0 && !starts.empty() && robots != static_cast<int>(starts.size())) {
       throw UsageError("--robots " + std::to_string(robots) + ": the map marks " + std::to_string(starts.size()) +
@@ -84,6 +123,14 @@ Scenario loadScenario(const Args& args) {
       const auto drawn = map::drawStarts(map::largestFreeRegion(s.grid), robots, rng);
       for (std::size_t k = 0; k < drawn.size(); ++k) starts.push_back({static_cast<int>(k), s.grid.cell(drawn[k])});
     }
+  }
+  if (args.has("--starts") && args.has("--start-poses")) throw UsageError("--starts and --start-poses: give one, not both");
+  if (const auto text = args.value("--start-poses")) {
+    starts = startsFromPoses(*text, s.grid);
+    if (robots > 0 && robots != static_cast<int>(starts.size())) {
+      throw UsageError("--robots " + std::to_string(robots) + " but --start-poses gives " + std::to_string(starts.size()) + " poses");
+    }
+    map::validateStarts(s.grid, starts, "--start-poses");
   }
   if (const auto text = args.value("--starts")) {
     const auto cells = parseStarts(*text);

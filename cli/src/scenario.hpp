@@ -31,6 +31,7 @@ inline const char* kScenarioHelp =
     "  --terrain RxC:SEED    generate an outdoor-like terrain instead (10% obstacles)\n"
     "  --robots N            robots to place at random (seeded) when the map marks none\n"
     "  --starts \"R,C;R,C..\"  start cells (row, col) of robots 0, 1, ...\n"
+    "  --start-poses \"X,Y;..\" start poses in world metres (the map's frame) instead\n"
     "  --seed S              seed for random starts and planners (default 1)\n"
     "  --strict              refuse a map with free cells no start can reach (default: plan\n"
     "                        the reachable ones and report the rest)\n"

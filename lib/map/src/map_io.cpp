@@ -109,6 +109,11 @@ class PgmReader {
       binary_ = magic == "P5";
       return;
     }
+    // Nav2's map_saver can write PNG; dodge reads PGM only (no image library in its stack).
+    if (data_.rfind("\x89PNG", 0) == 0) {
+      fail(Place{file_, 1, 1}, "magic number", "expected 'P5' (binary PGM) or 'P2' (ASCII PGM), found a PNG image",
+           "PNG is not read here: save the map as PGM (map_saver's default, or `convert map.png -colorspace Gray map.pgm`)");
+    }
     fail(Place{file_, 1, 1}, "magic number",
          "expected 'P5' (binary PGM) or 'P2' (ASCII PGM), found " +
              (magic.empty() ? "an empty file" : inQuotes(magic, kMaxTokenShown)),

@@ -273,6 +273,19 @@ TEST(Cli, ToolWidthResamplesTheMap) {
   EXPECT_NE(bad.err.find("tool width: expected at least the map's resolution, 0.5 m, found 0.2 m"), std::string::npos) << bad.err;
 }
 
+// Starts as world poses, as a mission's: the yard's cells are 1 m with the origin at the bottom
+// left, so [1.5, 18.5] is cell (1, 1).
+TEST(Cli, StartPosesAreTakenToTheirCells) {
+  const Result r = dodge({"plan", "--planner", "voronoi", "--start-poses", "1.5,18.5;27.5,16.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("(  1,   1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(  3,  27)"), std::string::npos) << r.out;
+  const Result wall = dodge({"plan", "--planner", "voronoi", "--start-poses", "10.5,16.5"});
+  EXPECT_EQ(wall.status, 2);
+  EXPECT_NE(wall.err.find("--start-poses: robot 0: pose [10.5,16.5] is in cell (3, 10), an obstacle or unknown cell"), std::string::npos)
+      << wall.err;
+}
+
 TEST(Cli, BenchWritesTheReportTablesAndCharts) {
   const TempDir dir;
   const Result r = dodge({"bench", "table1", "--runs", "2", "--size", "6x6", "--robots", "2,3", "--planners", "voronoi,mfc,dodge",

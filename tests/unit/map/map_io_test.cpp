@@ -176,6 +176,15 @@ TEST(RosYamlErrorTest, AMisspeltKeyFailsAsTheMissingOneWithAHint) {
                                                "hint: line 4 has 'occupied_threshold', ignored as unknown: did you mean 'occupied_thresh'?");
 }
 
+TEST(RosYamlErrorTest, APngImageIsNamed) {
+  const TempDir dir;
+  const std::string message = inputError([&] {
+    loadRosMap(dir.writeYaml(dir.write("map.png", std::string("\x89PNG\r\n\x1a\n", 8) + "rest of a png")));
+  });
+  EXPECT_THAT(message, HasSubstr("map.png:1:1: magic number: expected 'P5' (binary PGM) or 'P2' (ASCII PGM), found a PNG image"));
+  EXPECT_THAT(message, HasSubstr("hint: PNG is not read here"));
+}
+
 TEST(RosMapTest, UnknownKeysAreIgnoredWithAWarning) {
   const TempDir dir;
   const LoadedMap m =
@@ -280,9 +289,9 @@ TEST(PgmErrorTest, WrongMagicNumberGetsAHint) {
 
 TEST(PgmErrorTest, BinaryMagicIsShownEscaped) {
   const TempDir dir;
-  EXPECT_THAT(loadWrittenImageError(dir, "\x89PNG\r\n\x1a\n"), HasSubstr("image.pgm:1:1: magic number: expected "
+  EXPECT_THAT(loadWrittenImageError(dir, "\x7f" "ELF\x02\x01"), HasSubstr("image.pgm:1:1: magic number: expected "
                                                                          "'P5' (binary PGM) or 'P2' (ASCII PGM), "
-                                                                         "found '\\x89PNG'"));
+                                                                         "found '\\x7fELF\\x02\\x01'"));
   EXPECT_THAT(loadWrittenImageError(dir, ""), HasSubstr("image.pgm:1:1: magic number: expected 'P5' (binary PGM) or "
                                                         "'P2' (ASCII PGM), found an empty file"));
 }
