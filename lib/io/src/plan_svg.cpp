@@ -43,12 +43,23 @@ class PlanPicture {
   void drawRoutes();
   void drawStarts();
 
+  void drawScaleBar();
+
+  // The cells shown: the free and unreachable ones with a margin of 2 cells, so that a building
+  // on a mostly unknown map fills the picture.
+  struct Crop {
+    int r0 = 0, c0 = 0, rows = 0, cols = 0;
+  };
+  static Crop cropOf(const PlanRecord& r);
+
   const PlanRecord& r_;
   const map::CellGrid& g_;
+  const Crop crop_;
   // Cells of 2 * mini pixels; big maps get smaller cells so the picture stays near 1000 px.
   const double mini_;
   const double cell_;
   const double header_ = 28.0;
+  const double footer_ = 26.0;
   const double width_;
   const double height_;
   std::vector<int> holders_;  // subareas holding each cell
@@ -56,13 +67,32 @@ class PlanPicture {
   std::ostringstream svg_;
 };
 
+PlanPicture::Crop PlanPicture::cropOf(const PlanRecord& r) {
+  const map::CellGrid& g = *r.grid;
+  int r0 = g.rows(), c0 = g.cols(), r1 = -1, c1 = -1;
+  const auto take = [&](map::CellId id) {
+    const map::Cell c = g.cell(id);
+    r0 = std::min(r0, c.row), c0 = std::min(c0, c.col), r1 = std::max(r1, c.row), c1 = std::max(c1, c.col);
+  };
+  for (map::CellId id = 0; id < g.size(); ++id) {
+    if (g.isFree(id)) take(id);
+  }
+  for (const map::CellId id : r.unreachable) take(id);
+  if (r1 < 0) return {0, 0, g.rows(), g.cols()};
+  constexpr int kMargin = 2;
+  r0 = std::max(0, r0 - kMargin), c0 = std::max(0, c0 - kMargin);
+  r1 = std::min(g.rows() - 1, r1 + kMargin), c1 = std::min(g.cols() - 1, c1 + kMargin);
+  return {r0, c0, r1 - r0 + 1, c1 - c0 + 1};
+}
+
 PlanPicture::PlanPicture(const PlanRecord& r)
     : r_(r),
       g_(*r.grid),
-      mini_(std::clamp(500.0 / std::max(1, std::max(g_.rows(), g_.cols())), 2.0, 16.0)),
+      crop_(cropOf(r)),
+      mini_(std::clamp(500.0 / std::max(1, std::max(crop_.rows, crop_.cols)), 2.0, 16.0)),
       cell_(2.0 * mini_),
-      width_(g_.cols() * cell_),
-      height_(g_.rows() * cell_ + header_),
+      width_(std::max(crop_.cols * cell_, 240.0)),
+      height_(crop_.rows * cell_ + header_ + footer_),
       holders_(static_cast<std::size_t>(g_.size()), 0),
       owner_(static_cast<std::size_t>(g_.size()), -1) {
   for (std::size_t k = 0; k < r_.partition.subareas.size(); ++k) {
@@ -82,7 +112,9 @@ std::string PlanPicture::draw() {
           "<path d=\"M0,6 L6,0 M0,0 L6,6\" stroke=\"#d62728\" stroke-width=\"1.2\"/></pattern></defs>\n";
   svg_ << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   drawHeading();
-  svg_ << "<g transform=\"translate(0," << header_ << ")\">\n<g shape-rendering=\"crispEdges\">\n";
+  drawScaleBar();
+  svg_ << "<g transform=\"translate(" << -crop_.c0 * cell_ << "," << header_ - crop_.r0 * cell_
+       << ")\">\n<g shape-rendering=\"crispEdges\">\n";
   drawCells();
   svg_ << "</g>\n";
   drawRoutes();
@@ -106,9 +138,29 @@ void PlanPicture::drawHeading() {
   svg_ << "<text x=\"4\" y=\"19\" font-size=\"15\">" << escapeXml(heading) << "</text>\n";
 }
 
+// A bar of a round length near a quarter of the picture's width, in metres of the map.
+void PlanPicture::drawScaleBar() {
+  const double cell_m = 2.0 * g_.geometry().resolution;
+  const double shown_m = crop_.cols * cell_m;
+  double bar_m = 0.001;
+  for (const double step : {1.0, 2.0, 5.0}) {
+    for (double decade = 0.001; decade <= 1e6; decade *= 10.0) {
+      if (step * decade <= shown_m / 4.0) bar_m = std::max(bar_m, step * decade);
+    }
+  }
+  const double px = bar_m / cell_m * cell_;
+  const double y = height_ - footer_ / 2.0;
+  char label[64];
+  std::snprintf(label, sizeof label, "%g m", bar_m);
+  svg_ << "<g><line x1=\"8\" y1=\"" << y << "\" x2=\"" << 8.0 + px << "\" y2=\"" << y
+       << "\" stroke=\"black\" stroke-width=\"3\"/><text x=\"" << 14.0 + px << "\" y=\"" << y + 4.0 << "\" font-size=\"12\">" << label
+       << "</text></g>\n";
+}
+
 void PlanPicture::drawCells() {
   for (map::CellId id = 0; id < g_.size(); ++id) {
     const map::Cell c = g_.cell(id);
+    if (c.row < crop_.r0 || c.row >= crop_.r0 + crop_.rows || c.col < crop_.c0 || c.col >= crop_.c0 + crop_.cols) continue;
     std::string fill;
     if (std::binary_search(r_.unreachable.begin(), r_.unreachable.end(), id)) {
       fill = "#f2c48d";  // free on the map, but no robot can reach it

@@ -66,6 +66,37 @@ TEST(PlanSvg, DrawsEveryCellTheOverlapTheRoutesAndTheStarts) {
   EXPECT_NE(svg.find(">9</text>"), std::string::npos);
 }
 
+// A free 2x2 room in a 30x30 map of unknown space: the picture shows the room with a margin of 2
+// cells (6x6 cells drawn), unreachable cells in their colour, and a scale bar in metres.
+TEST(PlanSvg, CropsToTheKnownAreaAndHasAScaleBar) {
+  std::string text;
+  for (int r = 0; r < 30; ++r) text += std::string(30, '#') + "\n";
+  text[10 * 31 + 10] = text[10 * 31 + 11] = text[11 * 31 + 10] = '.';
+  text[11 * 31 + 11] = '.';
+  const map::CellGrid full = map::parseTextMap(text, "room").grid;
+  // The room's last cell is unreachable: blocked in the planned grid, listed apart.
+  std::vector<std::uint8_t> blocked(full.blockedMask().begin(), full.blockedMask().end());
+  const map::CellId far = full.id({11, 11});
+  blocked[static_cast<std::size_t>(far)] = 1;
+  const map::CellGrid grid(30, 30, blocked, full.geometry());
+  PlanRecord record;
+  record.planner = "hand";
+  record.grid = &grid;
+  record.robot_ids = {0};
+  record.starts = {grid.id({10, 10})};
+  record.partition.subareas = {{{grid.id({10, 10}), grid.id({10, 11}), grid.id({11, 10})}}};
+  record.metrics = plan::computeMetrics(grid, record.partition);
+  record.unreachable = {far};
+  const std::string svg = planToSvg(record);
+  std::size_t rects = 0;
+  for (std::size_t p = svg.find("<rect x="); p != std::string::npos; p = svg.find("<rect x=", p + 1)) ++rects;
+  EXPECT_EQ(rects, 36U);  // rows and columns 8 to 13
+  EXPECT_NE(svg.find("fill=\"#f2c48d\""), std::string::npos);  // the unreachable cell
+  EXPECT_NE(svg.find("1 free cells unreachable (orange)"), std::string::npos);
+  EXPECT_NE(svg.find(" m</text>"), std::string::npos);  // the scale bar: 6 cells of 1 m, a 1 m bar
+  EXPECT_NE(svg.find(">1 m</text>"), std::string::npos);
+}
+
 TEST(PlanSvg, RobotColoursAreDistinctForTwentyRobots) {
   std::set<std::string> colours;
   for (int k = 0; k < 40; ++k) colours.insert(robotColour(k));
