@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <set>
@@ -57,6 +58,9 @@ std::string planHelp() {
          "  --out FILE            plan as JSON: metrics, subareas, routes\n"
          "  --svg FILE            picture of obstacles, subareas, starts and routes\n"
          "  --routes FILE         route waypoints in world coordinates as CSV\n"
+         "  --paths DIR           each robot's route as DIR/path-ID.yaml, a nav_msgs/Path (poses with\n"
+         "                        yaw along the path) and the tool width\n"
+         "  --frame-id NAME       frame of those paths (default map)\n"
          "  --help                this text\n";
 }
 
@@ -209,6 +213,14 @@ void writeRequestedFiles(std::ostream& out, const Args& args, const Scenario& s,
     io::writeTextFile(*path, io::planToSvg(record));
     out << "wrote " << *path << '\n';
   }
+  if (const auto dir = args.value("--paths")) {
+    std::filesystem::create_directories(*dir);
+    for (const auto& r : record.routes) {
+      const std::filesystem::path file = std::filesystem::path(*dir) / ("path-" + std::to_string(r.robot_id) + ".yaml");
+      route::writeNavPathFile(file, s.grid, r.route, args.valueOr("--frame-id", "map"));
+    }
+    out << "wrote " << record.routes.size() << " nav_msgs/Path files into " << *dir << '\n';
+  }
   if (const auto path = args.value("--routes")) {
     std::ostringstream csv;
     route::writeRoutesCsv(csv, s.grid, record.routes);
@@ -221,7 +233,7 @@ void writeRequestedFiles(std::ostream& out, const Args& args, const Scenario& s,
 
 int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   PlannerFlags flags = plannerFlags(kOwnOptions);
-  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg", "--tool-width", "--robot-radius", "--start-poses",
+  flags.valued.insert({"--map", "--terrain", "--robots", "--starts", "--seed", "--planner", "--threads", "--out", "--svg", "--tool-width", "--robot-radius", "--start-poses", "--paths", "--frame-id",
                        "--routes"});
   flags.switches.insert({"--help", "--strict"});
   const Args args("dodge plan", argv, flags.valued, flags.switches);

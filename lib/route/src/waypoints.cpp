@@ -94,4 +94,36 @@ void writeRoutesJsonFile(const std::filesystem::path& path, const map::CellGrid&
   finish(out, path);
 }
 
+void writeNavPath(std::ostream& out, const map::CellGrid& grid, const Route& route, const std::string& frame_id) {
+  out << "header:\n  frame_id: " << frame_id << "\ntool_width: ";
+  writeFixed(out, grid.geometry().resolution);
+  out << "\nposes:\n";
+  const auto& w = route.waypoints;
+  double yaw = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const map::WorldPoint p = grid.miniCellCentre(w[i]);
+    if (i + 1 < w.size()) {
+      const map::WorldPoint q = grid.miniCellCentre(w[i + 1]);
+      yaw = std::atan2(q.y - p.y, q.x - p.x);
+    }
+    out << "  - header:\n      frame_id: " << frame_id << "\n    pose:\n      position: {x: ";
+    writeFixed(out, p.x);
+    out << ", y: ";
+    writeFixed(out, p.y);
+    out << ", z: 0.0}\n      orientation: {x: 0.0, y: 0.0, z: ";
+    writeFixed(out, std::sin(yaw / 2.0));
+    out << ", w: ";
+    writeFixed(out, std::cos(yaw / 2.0));
+    out << "}\n";
+  }
+}
+
+void writeNavPathFile(const std::filesystem::path& path, const map::CellGrid& grid, const Route& route,
+                      const std::string& frame_id) {
+  std::ofstream out = openForWriting(path);
+  writeNavPath(out, grid, route, frame_id);
+  out.flush();
+  if (!out) throw InputError(path.string() + ": cannot write: " + std::strerror(errno));
+}
+
 }  // namespace dodge::route

@@ -122,3 +122,29 @@ TEST(WaypointsFiles, UnwritablePathNamesThePath) {
 
 }  // namespace
 }  // namespace dodge::route
+
+namespace dodge::route {
+namespace {
+
+// A cell's STC loop starts at its top-left mini-cell and runs clockwise: east, south, west, then
+// north back to the start; the path's yaw follows each step, the last pose keeping the one before.
+TEST(NavPath, PosesCarryTheYawAlongThePath) {
+  const CellGrid grid = tinyGrid();
+  const std::vector<map::CellId> cells{grid.id({0, 1})};
+  const Route route = buildStcRoute(grid, cells, cells[0]);
+  ASSERT_EQ(route.waypoints.size(), 4U);
+  std::ostringstream out;
+  writeNavPath(out, grid, route, "map");
+  const std::string text = out.str();
+  EXPECT_EQ(text.rfind("header:\n  frame_id: map\ntool_width: 0.500000\nposes:\n", 0), 0U) << text;
+  std::size_t poses = 0;
+  for (std::size_t p = text.find("  - header:"); p != std::string::npos; p = text.find("  - header:", p + 1)) ++poses;
+  EXPECT_EQ(poses, 4U);
+  // Mini-cell (0, 2): x = -1.25 + 2.5 * 0.5, y = 3 + 3.5 * 0.5; heading east.
+  EXPECT_THAT(text, HasSubstr("position: {x: 0.000000, y: 4.750000, z: 0.0}\n      orientation: {x: 0.0, y: 0.0, z: 0.000000, w: 1.000000}"));
+  // Then south: yaw -pi/2.
+  EXPECT_THAT(text, HasSubstr("position: {x: 0.500000, y: 4.750000, z: 0.0}\n      orientation: {x: 0.0, y: 0.0, z: -0.707107, w: 0.707107}"));
+}
+
+}  // namespace
+}  // namespace dodge::route

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <ostream>
 #include <span>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -35,5 +36,14 @@ void writeRoutesCsvFile(const std::filesystem::path& path, const map::CellGrid& 
                         std::span<const RobotRoute> routes);
 void writeRoutesJsonFile(const std::filesystem::path& path, const map::CellGrid& grid,
                          std::span<const RobotRoute> routes);
+
+// One robot's route in the shape of a ROS 2 nav_msgs/msg/Path as `ros2 topic echo` prints it
+// (YAML): header.frame_id, then poses, each a geometry_msgs/PoseStamped with the waypoint's
+// position (z 0) and an orientation about z along the path (yaw towards the next waypoint, the
+// last keeping the one before), plus tool_width (metres, the mini-cell width) beside them for a
+// coverage controller. A navigation stack can load the poses as a path to follow.
+void writeNavPath(std::ostream& out, const map::CellGrid& grid, const Route& route, const std::string& frame_id);
+void writeNavPathFile(const std::filesystem::path& path, const map::CellGrid& grid, const Route& route,
+                      const std::string& frame_id);
 
 }  // namespace dodge::route
