@@ -281,7 +281,11 @@ void Protocol::setActivity(std::uint8_t heartbeat_state, std::uint32_t mini_cell
   mini_cells_covered_ = mini_cells_covered;
 }
 
-void Protocol::leave(Clock::time_point /*now*/) { publishBeat(heartbeat_state::kLeaving); }
+void Protocol::leave(Clock::time_point /*now*/) {
+  // Heartbeats are best effort: one lost leaving beat would leave peers waiting out the dead-peer
+  // timeout (seen once under load), so it goes out a few times.
+  for (int k = 0; k < kLeavingBeats; ++k) publishBeat(heartbeat_state::kLeaving);
+}
 
 void Protocol::beatNow() {
   // A robot that does not take part in the epoch being planned goes on driving: it says so.

@@ -151,6 +151,21 @@ struct Recorder final : Transport {
   std::vector<Progress> progress;
 };
 
+// Heartbeats are best effort, so a leaving robot says so more than once.
+TEST(Protocol, LeavingIsAnnouncedInSeveralBeats) {
+  const config::Mission mission = smallMission();
+  Recorder out;
+  Protocol me(mission, config::missionHash(mission), 1, 7, std::make_unique<FirstCandidateChooser>(), out);
+  me.leave(Clock::time_point{});
+  ASSERT_EQ(out.beats.size(), static_cast<std::size_t>(Protocol::kLeavingBeats));
+  for (std::size_t k = 0; k < out.beats.size(); ++k) {
+    EXPECT_EQ(out.beats[k].state, heartbeat_state::kLeaving);
+    if (k > 0) {
+      EXPECT_GT(out.beats[k].sequence_number, out.beats[k - 1].sequence_number);
+    }
+  }
+}
+
 TEST(Protocol, BadMessagesAreCountedByReasonAndNeverTouchTheReplica) {
   const config::Mission mission = smallMission();
   const std::uint64_t hash = config::missionHash(mission);

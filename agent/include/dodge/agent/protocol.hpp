@@ -87,8 +87,9 @@ class Protocol {
   void setActivity(std::uint8_t heartbeat_state, std::uint32_t mini_cells_covered);
   // Publishes a heartbeat at once (between the periodic ones), e.g. when the activity changed.
   void beatNow();
-  // Publishes one heartbeat with heartbeat_state::kLeaving at once: this robot stops (SIGTERM,
-  // end of mission) and peers need not wait for it.
+  // Publishes kLeavingBeats heartbeats with heartbeat_state::kLeaving at once (each with its own
+  // sequence number): this robot stops (SIGTERM, end of mission) and peers need not wait for it.
+  static constexpr int kLeavingBeats = 3;
   void leave(Clock::time_point now);
 
   // A peer as its heartbeats describe it (this robot's own entry: heard, its incarnation).
