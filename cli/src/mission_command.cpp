@@ -15,7 +15,8 @@ namespace dodge::cli::detail {
 namespace {
 
 constexpr const char* kMissionHelp =
-    "usage: dodge mission --base FILE [--robots N] [--seed S] [--speed X] [--out FILE]\n"
+    "usage: dodge mission --base FILE [--robots N] [--seed S] [--speed X] [--tool-width M]\n"
+    "                     [--robot-radius M] [--out FILE]\n"
     "\n"
     "Writes a mission that keeps the base mission's map, policy and options, with every option\n"
     "spelled out and paths made absolute (so the file can be copied to each robot).\n"
@@ -26,13 +27,17 @@ constexpr const char* kMissionHelp =
     "                 drawn at random on the map, seeded by --seed\n"
     "  --seed S       seed of the drawn starts (default 1); the same seed, the same starts\n"
     "  --speed X      execution.speed_cells_per_s: mini-cells per second of simulated driving\n"
+    "  --tool-width M robot.tool_width_m: the map is resampled to mini-cells M metres wide;\n"
+    "                 the base's starts move to the cells holding their poses\n"
+    "  --robot-radius M  robot.radius_m: obstacles inflated by M metres first\n"
     "  --out FILE     where to write it (default: standard output)\n"
     "  --help         this text\n";
 
 }  // namespace
 
 int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
-  const Args args("dodge mission", argv, {"--base", "--robots", "--seed", "--speed", "--out"}, {"--help"});
+  const Args args("dodge mission", argv, {"--base", "--robots", "--seed", "--speed", "--tool-width", "--robot-radius", "--out"},
+                  {"--help"});
   if (args.has("--help")) {
     out << kMissionHelp;
     return 0;
@@ -40,6 +45,12 @@ int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std:
   const auto base = args.value("--base");
   if (!base) throw UsageError("dodge mission: --base FILE is required\nhint: dodge mission --help");
   config::Mission mission = config::loadMission(*base);
+  if (args.has("--tool-width") || args.has("--robot-radius")) {
+    map::Footprint f = mission.footprint;
+    if (args.has("--tool-width")) f.tool_width = args.positive("--tool-width", f.tool_width);
+    if (args.has("--robot-radius")) f.radius = args.number("--robot-radius", 0.0, 1e6, f.radius);
+    mission = config::withFootprint(mission, f, !args.has("--robots"));
+  }
   if (args.value("--robots")) {
     const int robots = static_cast<int>(args.integer("--robots", 1, 20, 4));
     Rng rng(static_cast<std::uint64_t>(args.integer("--seed", 0, (1LL << 62), 1)));

@@ -323,7 +323,14 @@ ReplanOptions readReplan(const YamlMap& top) {
 map::CellGrid loadGrid(const MapEntry& entry, const map::Footprint& footprint) {
   if (!entry.file.empty()) {
     detail::requireFile(entry.file, entry.at, "map.file");
-    return map::loadMap(entry.file, footprint).grid;  // its errors name the map file; its start marks are ignored
+    // Its errors name the map file; a text map's start marks are ignored (before the footprint,
+    // which would have to place them).
+    map::LoadedMap m = map::loadMap(entry.file);
+    if (!footprint.any()) return std::move(m.grid);
+    const std::string ext = entry.file.extension().string();
+    if (ext == ".yaml" || ext == ".yml" || ext == ".YAML") return map::loadRosMap(entry.file, footprint).grid;
+    m.starts.clear();
+    return map::withFootprint(m, footprint).grid;
   }
   try {
     return map::withFootprint({map::generateTerrain(*entry.terrain).grid, {}, "map.terrain", {}}, footprint).grid;
@@ -384,6 +391,18 @@ void hashPolicy(Fnv1a& h, const fs::path& path) {
   h.text(path.generic_string());
 }
 
+// Free cells no robot can reach (outside the walls, closed rooms) are left out, as `dodge plan`
+// does: every robot computes the same grid from the same file.
+void leaveOutUnreachable(Mission& mission) {
+  std::vector<map::CellId> starts;
+  for (const map::RobotStart& r : mission.robots) starts.push_back(mission.grid.id(r.cell));
+  map::ReachableArea area = map::reachableArea(mission.grid, starts);
+  if (!area.unreachable.empty()) {
+    mission.grid = std::move(area.grid);
+    mission.unreachable = std::move(area.regions);
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -412,16 +431,34 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
   mission.footprint = readRobotSize(top);
   mission.grid = loadGrid(map_entry, mission.footprint);
   mission.robots = checkStarts(mission.grid, robots);
-  // Free cells no robot can reach (outside the walls, closed rooms) are left out, as `dodge plan`
-  // does: every robot computes the same grid from the same file.
-  std::vector<map::CellId> starts;
-  for (const map::RobotStart& r : mission.robots) starts.push_back(mission.grid.id(r.cell));
-  map::ReachableArea area = map::reachableArea(mission.grid, starts);
-  if (!area.unreachable.empty()) {
-    mission.grid = std::move(area.grid);
-    mission.unreachable = std::move(area.regions);
-  }
+  leaveOutUnreachable(mission);
   return mission;
+}
+
+Mission withFootprint(const Mission& base, const map::Footprint& footprint, bool move_starts) {
+  Mission m = base;
+  m.footprint = footprint;
+  const MapEntry entry{base.map_file, base.terrain, Place{base.source}};
+  m.grid = loadGrid(entry, footprint);
+  m.unreachable.clear();
+  m.robots.clear();
+  if (!move_starts) return m;
+  for (const map::RobotStart& r : base.robots) {
+    const map::WorldPoint p = base.grid.cellCentre(r.cell);
+    const map::Cell c = m.grid.cellAt(p);
+    std::ostringstream pose;
+    pose << "[" << p.x << ", " << p.y << "]";
+    if (!m.grid.inside(c) || m.grid.blocked(m.grid.id(c))) {
+      throw InputError(base.source + ": robots: robot " + std::to_string(r.id) + " at pose " + pose.str() +
+                       ": expected a free cell with the robot's footprint, found " +
+                       (m.grid.inside(c) ? "cell " + map::cellText(c) + " blocked" : std::string("no cell")) +
+                       "\nhint: a smaller radius or tool width, or other starts (--robots N draws them)");
+    }
+    m.robots.push_back({r.id, c});
+  }
+  map::validateStarts(m.grid, m.robots, base.source + ": robots with the footprint");
+  leaveOutUnreachable(m);
+  return m;
 }
 
 int blockSize(const Mission& mission) {

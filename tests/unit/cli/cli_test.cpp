@@ -286,6 +286,24 @@ TEST(Cli, StartPosesAreTakenToTheirCells) {
       << wall.err;
 }
 
+// dodge mission --tool-width writes the robot's size into the mission; the base's starts move to
+// the cells holding their poses (the yard's 1 m cells become 2 m ones).
+TEST(Cli, MissionWithAToolWidthMovesTheStarts) {
+  const TempDir dir;
+  const std::string out = (dir.path() / "m.yaml").string();
+  const Result r = dodge({"mission", "--base", std::string(DODGE_CONFIGS_DIR) + "/missions/yard-4.yaml", "--tool-width", "1",
+                          "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(out);
+  EXPECT_NE(text.find("robot: {tool_width_m: 1}"), std::string::npos) << text;
+  EXPECT_NE(text.find("- {id: 0, start: {cell: [0, 0]}}"), std::string::npos) << text;  // (1, 1) at 1 m
+  EXPECT_NE(text.find("- {id: 3, start: {cell: [8, 11]}}"), std::string::npos) << text;  // (16, 23)
+  const Result drawn = dodge({"mission", "--base", std::string(DODGE_CONFIGS_DIR) + "/missions/yard-4.yaml", "--tool-width", "1",
+                              "--robot-radius", "0.5", "--robots", "3"});
+  ASSERT_EQ(drawn.status, 0) << drawn.err;
+  EXPECT_NE(drawn.out.find("robot: {tool_width_m: 1, radius_m: 0.5}"), std::string::npos) << drawn.out;
+}
+
 TEST(Cli, BenchWritesTheReportTablesAndCharts) {
   const TempDir dir;
   const Result r = dodge({"bench", "table1", "--runs", "2", "--size", "6x6", "--robots", "2,3", "--planners", "voronoi,mfc,dodge",

@@ -125,6 +125,12 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
 // error names it.
 std::uint64_t missionHash(const Mission& mission);
 
+// The mission with another robot size: the map read again with `footprint` (map/footprint.hpp),
+// each start moved to the cell holding its pose, the unreachable cells left out again. Throws
+// InputError naming the robot and its pose when that cell is blocked. Without move_starts the
+// robots are dropped (the caller places new ones) and the whole resampled grid is kept.
+Mission withFootprint(const Mission& base, const map::Footprint& footprint, bool move_starts = true);
+
 // The block size the mission's learned plans use on its grid: planning.block, auto resolved
 // (plan::chooseBlockSize). Every epoch of the mission uses it.
 int blockSize(const Mission& mission);
