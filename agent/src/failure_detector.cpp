@@ -7,6 +7,7 @@ std::optional<std::chrono::milliseconds> FailureDetector::noteTick(Clock::time_p
   const auto period = std::chrono::milliseconds(mission_->timing.heartbeat_period_ms);
   if (last_tick_ && now - *last_tick_ > 2 * period) {
     grace_until_ = now + std::chrono::milliseconds(mission_->timing.dead_after_ms);
+    catch_up_until_ = now + 2 * period;
     stalled = std::chrono::duration_cast<std::chrono::milliseconds>(now - *last_tick_);
   }
   last_tick_ = now;

@@ -105,6 +105,7 @@ bool ReplanCoordinator::replanNeeded() const {
 }
 
 void ReplanCoordinator::afterDetection(Clock::time_point now) {
+  if (now < hold_off_until_) return;  // catching up after a stall, as onAck
   if (!self_dead_ && dead_ != acked_dead_ && (replanNeeded() || !acks_.empty())) sendAck(now);
   tryCommit(now);
 }

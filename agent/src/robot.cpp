@@ -114,12 +114,12 @@ void Robot::onHeartbeat(const Heartbeat& message, Clock::time_point now) {
 void Robot::tick(Clock::time_point now) {
   if (coordinator_.selfDead()) return;
   if (const auto stalled = detector_.noteTick(now)) {
-    coordinator_.holdOff(detector_.graceUntil());
+    coordinator_.holdOff(detector_.catchUpUntil());
     log("was not running for " + std::to_string(stalled->count()) + " ms: peers get a fresh timeout");
   }
   protocol_.tick(now);
   afterProtocolStep(now);
-  if (planning_started_ && detector_.judging(now)) detectDeaths(now);
+  if (planning_started_) detectDeaths(now);
   drive(now);
 }
 
@@ -127,7 +127,7 @@ void Robot::detectDeaths(Clock::time_point now) {
   const FailureDetector::Verdicts v = detector_.judge(protocol_, coordinator_, now);
   // A robot that leaves with its route driven needs no re-plan; it only leaves the fleet.
   coordinator_.declareDead(v.left_early, now, "left before the end of its route");
-  coordinator_.declareDead(v.silent, now, "silent");
+  if (detector_.judging(now)) coordinator_.declareDead(v.silent, now, "silent");
   coordinator_.declareDead(v.departed, now, "left, its route driven");
   coordinator_.afterDetection(now);
 }

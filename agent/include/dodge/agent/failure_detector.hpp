@@ -21,9 +21,13 @@ class FailureDetector {
   FailureDetector(const config::Mission& mission, int my_index) : mission_(&mission), my_index_(my_index) {}
 
   // Called at every tick. When the previous tick is more than two heartbeat periods ago, this
-  // robot was not running: returns for how long, and peers are not judged before graceUntil().
+  // robot was not running: returns for how long. Its view of who is silent is stale then, so no
+  // peer is judged silent before graceUntil() (a fresh timeout); a peer that announced that it
+  // leaves is explicit news and is judged at once. catchUpUntil() (two heartbeat periods) is how
+  // long the news that queued up during the stall take to be read.
   std::optional<std::chrono::milliseconds> noteTick(Clock::time_point now);
   Clock::time_point graceUntil() const { return grace_until_; }
+  Clock::time_point catchUpUntil() const { return catch_up_until_; }
   bool judging(Clock::time_point now) const { return now >= grace_until_; }
 
   // Whether `message`, from the robot of mission index `index`, is a restarted process: a peer
@@ -44,6 +48,7 @@ class FailureDetector {
   int my_index_;
   std::optional<Clock::time_point> last_tick_;
   Clock::time_point grace_until_{};
+  Clock::time_point catch_up_until_{};
 };
 
 }  // namespace dodge::agent

@@ -46,7 +46,7 @@
 // Conflicts. Two commits for one epoch can only come from two coordinators, the lower one
 // falsely suspected by the higher; the commit with the smaller dead set wins (then the lower
 // coordinator id), and a robot that had followed the other switches to it. A robot that was not
-// running itself (stopped, starved of CPU) gives its peers a fresh timeout before judging them,
+// running itself (stopped, starved of CPU) gives its peers a fresh timeout before judging them silent,
 // so that it does not declare the whole fleet dead on stale news. A falsely suspected
 // robot that comes back stops as soon as it reads a dead set holding it. What it covered after
 // its last progress reached the others is covered again by the participants (double coverage),
