@@ -22,6 +22,33 @@ int parseCoordinate(std::string_view s, const std::string& entry) {
   return v;
 }
 
+// An option's "A,B;A,B" (';' or spaces between entries) as entries with their two halves; throws
+// UsageError naming `option` for an entry without a comma, or none at all (`pair` names the form).
+struct PairEntry {
+  std::string text;
+  std::string_view first, second;  // into text
+};
+std::vector<PairEntry> splitPairs(const std::string& text, const std::string& option, const std::string& pair) {
+  std::string normalised = text;
+  for (char& ch : normalised) {
+    if (ch == ';') ch = ' ';
+  }
+  std::istringstream in(normalised);
+  std::vector<PairEntry> entries;
+  std::string entry;
+  while (in >> entry) {
+    if (entry.find(',') == std::string::npos) throw UsageError(option + ": '" + entry + "': expected " + pair);
+    entries.push_back({entry, {}, {}});
+  }
+  for (PairEntry& e : entries) {  // views taken once the vector no longer moves its strings
+    const auto comma = e.text.find(',');
+    e.first = std::string_view(e.text).substr(0, comma);
+    e.second = std::string_view(e.text).substr(comma + 1);
+  }
+  if (entries.empty()) throw UsageError(option + ": expected at least one " + pair + ", found '" + text + "'");
+  return entries;
+}
+
 double parseMetres(std::string_view s, const std::string& entry) {
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -33,50 +60,30 @@ double parseMetres(std::string_view s, const std::string& entry) {
 
 // "X,Y;X,Y" world poses to the cells holding them; each must be a free cell of `grid`.
 std::vector<map::RobotStart> startsFromPoses(const std::string& text, const map::CellGrid& grid) {
-  std::string normalised = text;
-  for (char& ch : normalised) {
-    if (ch == ';') ch = ' ';
-  }
-  std::istringstream in(normalised);
   std::vector<map::RobotStart> starts;
-  std::string entry;
-  while (in >> entry) {
-    const auto comma = entry.find(',');
-    if (comma == std::string::npos) throw UsageError("--start-poses: '" + entry + "': expected X,Y");
-    const map::WorldPoint p{parseMetres(std::string_view(entry).substr(0, comma), entry),
-                            parseMetres(std::string_view(entry).substr(comma + 1), entry)};
+  for (const PairEntry& e : splitPairs(text, "--start-poses", "X,Y")) {
+    const map::WorldPoint p{parseMetres(e.first, e.text), parseMetres(e.second, e.text)};
     const map::Cell c = grid.cellAt(p);
     const int robot = static_cast<int>(starts.size());
     if (!grid.inside(c)) {
-      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + entry + "] is off the map");
+      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + e.text + "] is off the map");
     }
     if (grid.blocked(grid.id(c))) {
-      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + entry + "] is in cell " + map::cellText(c) +
+      throw UsageError("--start-poses: robot " + std::to_string(robot) + ": pose [" + e.text + "] is in cell " + map::cellText(c) +
                        ", an obstacle or unknown cell (or too close to one for the robot's radius)");
     }
     starts.push_back({robot, c});
   }
-  if (starts.empty()) throw UsageError("--start-poses: expected at least one X,Y, found '" + text + "'");
   return starts;
 }
 
 }  // namespace
 
 std::vector<map::Cell> parseStarts(const std::string& text) {
-  std::string normalised = text;
-  for (char& ch : normalised) {
-    if (ch == ';') ch = ' ';
-  }
-  std::istringstream in(normalised);
   std::vector<map::Cell> cells;
-  std::string entry;
-  while (in >> entry) {
-    const auto comma = entry.find(',');
-    if (comma == std::string::npos) throw UsageError("--starts: '" + entry + "': expected ROW,COL");
-    cells.push_back({parseCoordinate(std::string_view(entry).substr(0, comma), entry),
-                     parseCoordinate(std::string_view(entry).substr(comma + 1), entry)});
+  for (const PairEntry& e : splitPairs(text, "--starts", "ROW,COL")) {
+    cells.push_back({parseCoordinate(e.first, e.text), parseCoordinate(e.second, e.text)});
   }
-  if (cells.empty()) throw UsageError("--starts: expected at least one ROW,COL, found '" + text + "'");
   return cells;
 }
 

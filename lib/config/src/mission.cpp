@@ -325,10 +325,9 @@ map::CellGrid loadGrid(const MapEntry& entry, const map::Footprint& footprint) {
     detail::requireFile(entry.file, entry.at, "map.file");
     // Its errors name the map file; a text map's start marks are ignored (before the footprint,
     // which would have to place them).
-    map::LoadedMap m = map::loadMap(entry.file);
-    if (!footprint.any()) return std::move(m.grid);
-    const std::string ext = entry.file.extension().string();
-    if (ext == ".yaml" || ext == ".yml" || ext == ".YAML") return map::loadRosMap(entry.file, footprint).grid;
+    const std::string ext = detail::lowerCase(entry.file.extension().string());  // as map::loadMap picks
+    if (ext == ".yaml" || ext == ".yml") return map::loadRosMap(entry.file, footprint).grid;
+    map::LoadedMap m = map::loadTextMap(entry.file);
     m.starts.clear();
     return map::withFootprint(m, footprint).grid;
   }

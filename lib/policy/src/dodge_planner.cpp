@@ -17,7 +17,6 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
 
 int DodgePlanner::blockSize(const plan::Problem& problem) const {
   if (problem.grid == nullptr) throw PlanningError("plan: no grid given");
-  plan::validateProblem(problem);
   return plan::chooseBlockSize(*problem.grid, static_cast<int>(problem.starts.size()), options_.block);
 }
 
@@ -27,6 +26,8 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   const int m = static_cast<int>(problem.starts.size());
   Detail out;
   out.block = blockSize(problem);
+  // On blocks the environment checks the coarse problem only; the cells' own checks come first.
+  if (out.block > 1) plan::validateProblem(problem);
   const plan::BlockGrid blocks(*problem.grid, out.block);
   // Block size 1 plans on the grid itself, exactly as the cell-level planner always has.
   const map::CellGrid& grid = out.block == 1 ? *problem.grid : blocks.coarse();
