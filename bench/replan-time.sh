@@ -13,8 +13,13 @@ mission="$(realpath "${2:-$root/configs/missions/terrain49-20.yaml}")"
 kill_id="${3:-7}" speed="${4:-40}" fraction="${5:-0.3}"
 robots="$(grep -cE '^ *- *\{? *id:' "$mission")"
 work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT  # set DODGE_KEEP=1 to keep the logs
-[[ -n "${DODGE_KEEP:-}" ]] && trap 'echo "replan-time: logs in $work" >&2' EXIT
+launcher=""
+# The fleet's launcher reaps its processes when it ends; it is stopped if this script ends first.
+cleanup() {
+  if [[ -n "$launcher" ]]; then kill "$launcher" 2>/dev/null || true; wait "$launcher" 2>/dev/null || true; fi
+  if [[ -n "${DODGE_KEEP:-}" ]]; then echo "replan-time: logs in $work" >&2; else rm -rf "$work"; fi
+}
+trap cleanup EXIT  # set DODGE_KEEP=1 to keep the logs
 
 results=()
 for run in $(seq "$runs"); do
@@ -26,10 +31,11 @@ for run in $(seq "$runs"); do
   # Its route length once it has planned, then the time to drive the fraction of it.
   for _ in $(seq 600); do grep -q "route of" "$log" 2>/dev/null && break; sleep 0.1; done
   length="$(sed -nE 's/.*route of ([0-9]+) mini-cells.*/\1/p' "$log" | head -n 1)"
-  [[ -n "$length" ]] || { echo "replan-time: robot $kill_id never planned (logs: $dir)" >&2; kill "$launcher"; exit 1; }
+  [[ -n "$length" ]] || { echo "replan-time: robot $kill_id never planned (logs: $dir)" >&2; exit 1; }
   sleep "$(python3 -c "print($fraction * $length / $speed)")"
   pkill -KILL -f "dodge-agent --mission $dir/mission.yaml --id $kill_id " || true
   wait "$launcher" || true
+  launcher=""
   results+=("$(python3 - "$dir/report.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
