@@ -21,17 +21,19 @@ namespace dodge::agent {
 
 const char* const kAgentUsage =
     "usage: dodge-agent --mission FILE --id K [--domain D] [--out DIR] [--dds-profile FILE]\n"
-    "                   [--threads T]\n"
+    "                   [--threads T] [--frame-id ID]\n"
     "\n"
     "One robot's daemon: joins the fleet of the mission over DDS, plans its subarea with the\n"
     "others (the DODGE policy, rounds in id order), writes its route, drives it (simulated at\n"
-    "the mission's speed) and stays until every robot is done.\n"
+    "the mission's speed) and stays until every robot is done. Each route is also published as a\n"
+    "ROS 2 nav_msgs/msg/Path on /dodge/robot_K/path (DDS topic rt/dodge/robot_K/path).\n"
     "\n"
     "options:\n"
     "  --mission FILE      the mission file every robot of the fleet shares (configs/missions/)\n"
     "  --id K              this robot's id, one of the mission's\n"
     "  --domain D          DDS domain id, 0..232 (default 0); the whole fleet uses the same\n"
     "  --out DIR           where route-<K>.csv goes (default out)\n"
+    "  --frame-id ID       frame of the published path's poses (default map): the map's world frame\n"
     "  --dds-profile FILE  Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else\n"
     "                      the loopback-only configs/dds/loopback.xml); configs/dds/lan.xml for a\n"
     "                      fleet on a real network\n"
@@ -45,7 +47,7 @@ const char* const kAgentUsage =
     "by signal N before the end.\n";
 
 std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv) {
-  const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile", "--threads"},
+  const Args args("dodge-agent", argv, {"--mission", "--id", "--domain", "--out", "--dds-profile", "--threads", "--frame-id"},
                   {"--help"});
   if (args.has("--help")) return std::nullopt;
   AgentOptions o;
@@ -58,6 +60,8 @@ std::optional<AgentOptions> parseAgentArgs(const std::vector<std::string>& argv)
   o.domain = static_cast<int>(args.integer("--domain", 0, 232, 0));
   o.out_dir = args.valueOr("--out", "out");
   o.threads = static_cast<int>(args.integer("--threads", 1, 256, 1));
+  o.frame_id = args.valueOr("--frame-id", "map");
+  if (o.frame_id.empty()) throw UsageError("dodge-agent: --frame-id: expected a frame name, found nothing");
   if (const auto p = args.value("--dds-profile")) o.dds_profile = *p;
   return o;
 }
@@ -213,6 +217,17 @@ class AgentRun {
     const route::RobotRoute routes[] = {{options_.id, ex.route()}};
     route::writeRoutesCsvFile(path, mission_.grid, routes);
     log_.line(me_ + "route written to " + path.string());
+    publishPath(ex.route());
+  }
+
+  // The route for ROS 2 tools and a navigation stack on the robot (nav_msgs/msg/Path).
+  void publishPath(const route::Route& route) {
+    RoutePath path;
+    path.robot_id = static_cast<std::uint32_t>(options_.id);
+    path.frame_id = options_.frame_id;
+    path.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    for (const route::PathPose& p : route::pathPoses(mission_.grid, route)) path.poses.push_back({p.position.x, p.position.y, p.yaw});
+    node_.publish(path);
   }
 
   int startTimedOut(Clock::time_point now) {

@@ -14,6 +14,19 @@ gtest_discover_tests(dds_smoke_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS system
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
 
+# Routes as ROS 2 nav_msgs/msg/Path: DdsNode and dodge-agent publish, a plain reader takes them.
+add_executable(ros_path_test ros_path_test.cpp)
+target_link_libraries(ros_path_test PRIVATE dodge::dds dodge::msgs dodge::config GTest::gtest GTest::gtest_main)
+target_include_directories(ros_path_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(ros_path_test PRIVATE
+  DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+  DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>")
+add_dependencies(ros_path_test dodge-agent)
+dodge_set_warnings(ros_path_test)
+gtest_discover_tests(ros_path_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120 LABELS system
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
+
 # Whole fleets: dodge-monitor and dodge-agent processes, a DDS domain per test.
 add_executable(fleet_test fleet_test.cpp)
 target_link_libraries(fleet_test PRIVATE dodge::config dodge::policy GTest::gtest GTest::gtest_main)

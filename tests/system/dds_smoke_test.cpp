@@ -51,13 +51,7 @@
 #include <fastrtps/xmlparser/XMLTree.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#if defined(__SANITIZE_ADDRESS__)
-// Fast DDS 2.9.1 (Debian's libfastrtps2.9) deletes an 88-byte object through a 56-byte static
-// type in RTPSWriter::~RTPSWriter, so every DataWriter deletion trips ASan's
-// new-delete-type-mismatch check. That is in the library, not here: switch only that check
-// off (ASAN_OPTIONS from the environment still applies on top).
-extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
-#endif
+#include "fastdds_asan.hpp"
 
 namespace {
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <condition_variable>
 #include <cstdlib>
 #include <functional>
@@ -11,6 +12,7 @@
 
 #include <dodge/msg/dodgePubSubTypes.h>
 #include <dodge/msg/topics.hpp>
+#include <dodge/ros/nav_msgsPubSubTypes.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -116,8 +118,13 @@ class QueueingListener final : public dds::DataReaderListener {
 };
 
 // The topics a node may write, one writer each.
-enum class Writer { heartbeats, choices, digests, plans, progress, coverage, acks, commits };
-constexpr std::size_t kWriterKinds = 8;
+enum class Writer { heartbeats, choices, digests, plans, progress, coverage, acks, commits, route_path };
+constexpr std::size_t kWriterKinds = 9;
+
+// The route path's topic is named by the robot's id (msg::routePathTopic); this spec names it
+// in reports and carries its profiles.
+constexpr msg::TopicSpec kRoutePathSpec{"rt/dodge/robot_K/path", msg::kRoutePathWriterProfile,
+                                        msg::kRoutePathReaderProfile};
 
 const msg::TopicSpec& topicOf(Writer writer) {
   switch (writer) {
@@ -129,12 +136,47 @@ const msg::TopicSpec& topicOf(Writer writer) {
     case Writer::coverage: return msg::kCoverageTopic;
     case Writer::acks: return msg::kReplanAcksTopic;
     case Writer::commits: return msg::kReplanCommitsTopic;
+    case Writer::route_path: return kRoutePathSpec;
   }
   return msg::kHeartbeatsTopic;
 }
 
 // The topic's name: how a failed write is reported (ReasonCounter).
 std::string_view toString(Writer writer) { return topicOf(writer).name; }
+
+// `path` as ROS 2 writes a nav_msgs/msg/Path: the path's header repeated on every pose, the
+// heading as a quaternion about z.
+nav_msgs::msg::Path toRosPath(const RoutePath& path) {
+  builtin_interfaces::msg::Time stamp;
+  constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+  std::int64_t sec = path.stamp_ns / kNsPerSecond;
+  std::int64_t ns = path.stamp_ns % kNsPerSecond;
+  if (ns < 0) {
+    ns += kNsPerSecond;
+    --sec;
+  }
+  stamp.sec(static_cast<std::int32_t>(sec));
+  stamp.nanosec(static_cast<std::uint32_t>(ns));
+  std_msgs::msg::Header header;
+  header.stamp(stamp);
+  header.frame_id(path.frame_id);
+  nav_msgs::msg::Path out;
+  out.header(header);
+  out.poses().reserve(path.poses.size());
+  for (const RoutePath::Pose& p : path.poses) {
+    geometry_msgs::msg::PoseStamped stamped;
+    stamped.header(header);
+    stamped.pose().position().x(p.x);
+    stamped.pose().position().y(p.y);
+    stamped.pose().position().z(0.0);
+    stamped.pose().orientation().x(0.0);
+    stamped.pose().orientation().y(0.0);
+    stamped.pose().orientation().z(std::sin(p.yaw / 2.0));
+    stamped.pose().orientation().w(std::cos(p.yaw / 2.0));
+    out.poses().push_back(std::move(stamped));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -179,6 +221,8 @@ struct DdsNode::Impl {
   std::string summary;
   ReasonCounter<Writer, kWriterKinds> failed_writes;
   std::function<void(std::string_view)> log;
+  DdsRole role = DdsRole::robot;
+  std::optional<std::uint32_t> path_robot;  // whose route path writers[route_path] writes
 
   ~Impl() {
     if (participant == nullptr) return;
@@ -194,16 +238,18 @@ struct DdsNode::Impl {
     return t;
   }
 
-  void addWriter(Writer which, dds::TypeSupport type) {
+  void addWriter(Writer which, dds::TypeSupport type) { addWriter(which, std::move(type), topicOf(which).name); }
+
+  void addWriter(Writer which, dds::TypeSupport type, const std::string& topic_name) {
     const msg::TopicSpec& spec = topicOf(which);
-    dds::Topic* t = topic(spec, std::move(type));
+    dds::Topic* t = topic(msg::TopicSpec{topic_name.c_str(), spec.writer_profile, spec.reader_profile}, std::move(type));
     dds::DataWriterQos qos;
     if (publisher->get_datawriter_qos_from_profile(spec.writer_profile, qos) != RetCode::RETCODE_OK) {
       throw DdsError(std::string("dds: data_writer profile '") + spec.writer_profile + "': expected it in " +
                      std::getenv(kProfileVariable) + ", found nothing");
     }
     dds::DataWriter* w = publisher->create_datawriter(t, qos);
-    if (w == nullptr) throw DdsError(std::string("dds: cannot create a writer on ") + spec.name);
+    if (w == nullptr) throw DdsError("dds: cannot create a writer on " + topic_name);
     writers[static_cast<std::size_t>(which)] = w;
   }
 
@@ -226,6 +272,12 @@ struct DdsNode::Impl {
     dds::DataWriter* w = writers[static_cast<std::size_t>(which)];
     if (w == nullptr) return;
     DdsType sample = toIdl<DdsType>(message);
+    writeSample(which, sample);
+  }
+
+  template <typename DdsType>
+  void writeSample(Writer which, DdsType& sample) {
+    dds::DataWriter* w = writers[static_cast<std::size_t>(which)];
     if (w->write(&sample)) return;
     // A failed write is the network's loss, which the protocol tolerates (transport.hpp): counted,
     // and logged the first time on each topic.
@@ -238,6 +290,7 @@ struct DdsNode::Impl {
 
 DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile)
     : impl_(std::make_unique<Impl>()) {
+  impl_->role = role;
   if (domain < 0 || domain > 232) {
     throw DdsError("dds: domain id: expected 0..232, found " + std::to_string(domain));
   }
@@ -301,6 +354,20 @@ void DdsNode::publish(const ReplanAck& message) { impl_->write<msg::ReplanAck>(W
 void DdsNode::publish(const ReplanCommit& message) { impl_->write<msg::ReplanCommit>(Writer::commits, message); }
 void DdsNode::publish(const CoverageState& message) { impl_->write<msg::CoverageState>(Writer::coverage, message); }
 
+void DdsNode::publish(const RoutePath& path) {
+  Impl& d = *impl_;
+  if (d.role != DdsRole::robot) throw DdsError("dds: only a robot's node publishes a route path");
+  if (!d.path_robot) {
+    d.addWriter(Writer::route_path, dds::TypeSupport(new nav_msgs::msg::PathPubSubType()), msg::routePathTopic(path.robot_id));
+    d.path_robot = path.robot_id;
+  } else if (*d.path_robot != path.robot_id) {
+    throw DdsError("dds: route path of robot " + std::to_string(path.robot_id) + ": this node publishes robot " +
+                   std::to_string(*d.path_robot) + "'s");
+  }
+  nav_msgs::msg::Path sample = toRosPath(path);
+  d.writeSample(Writer::route_path, sample);
+}
+
 void DdsNode::setLogSink(std::function<void(std::string_view)> sink) { impl_->log = std::move(sink); }
 
 std::string DdsNode::failedWrites() const { return impl_->failed_writes.summary(); }
@@ -309,7 +376,7 @@ bool DdsNode::flush(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool all = true;
   for (const Writer reliable : {Writer::choices, Writer::digests, Writer::plans, Writer::progress, Writer::coverage,
-                                Writer::acks, Writer::commits}) {
+                                Writer::acks, Writer::commits, Writer::route_path}) {
     dds::DataWriter* w = impl_->writers[static_cast<std::size_t>(reliable)];
     if (w == nullptr) continue;
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();

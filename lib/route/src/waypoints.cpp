@@ -94,11 +94,10 @@ void writeRoutesJsonFile(const std::filesystem::path& path, const map::CellGrid&
   finish(out, path);
 }
 
-void writeNavPath(std::ostream& out, const map::CellGrid& grid, const Route& route, const std::string& frame_id) {
-  out << "header:\n  frame_id: " << frame_id << "\ntool_width: ";
-  writeFixed(out, grid.geometry().resolution);
-  out << "\nposes:\n";
+std::vector<PathPose> pathPoses(const map::CellGrid& grid, const Route& route) {
   const auto& w = route.waypoints;
+  std::vector<PathPose> poses;
+  poses.reserve(w.size());
   double yaw = 0.0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     const map::WorldPoint p = grid.miniCellCentre(w[i]);
@@ -106,14 +105,24 @@ void writeNavPath(std::ostream& out, const map::CellGrid& grid, const Route& rou
       const map::WorldPoint q = grid.miniCellCentre(w[i + 1]);
       yaw = std::atan2(q.y - p.y, q.x - p.x);
     }
+    poses.push_back({p, yaw});
+  }
+  return poses;
+}
+
+void writeNavPath(std::ostream& out, const map::CellGrid& grid, const Route& route, const std::string& frame_id) {
+  out << "header:\n  frame_id: " << frame_id << "\ntool_width: ";
+  writeFixed(out, grid.geometry().resolution);
+  out << "\nposes:\n";
+  for (const PathPose& pose : pathPoses(grid, route)) {
     out << "  - header:\n      frame_id: " << frame_id << "\n    pose:\n      position: {x: ";
-    writeFixed(out, p.x);
+    writeFixed(out, pose.position.x);
     out << ", y: ";
-    writeFixed(out, p.y);
+    writeFixed(out, pose.position.y);
     out << ", z: 0.0}\n      orientation: {x: 0.0, y: 0.0, z: ";
-    writeFixed(out, std::sin(yaw / 2.0));
+    writeFixed(out, std::sin(pose.yaw / 2.0));
     out << ", w: ";
-    writeFixed(out, std::cos(yaw / 2.0));
+    writeFixed(out, std::cos(pose.yaw / 2.0));
     out << "}\n";
   }
 }

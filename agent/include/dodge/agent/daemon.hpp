@@ -25,6 +25,7 @@ struct AgentOptions {
   std::optional<std::filesystem::path> dds_profile;
   std::filesystem::path out_dir = "out";
   int threads = 1;  // per policy decision; more only helps a daemon alone on a multi-core computer
+  std::string frame_id = "map";  // frame of the published route path's poses
 };
 
 extern const char* const kAgentUsage;

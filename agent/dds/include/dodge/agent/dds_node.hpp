@@ -12,6 +12,7 @@
 // sets it before the first participant exists.
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -49,6 +50,20 @@ std::filesystem::path defaultLoopbackProfile();
 DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
                                   const std::filesystem::path& loopback_default);
 
+// One robot's route as a ROS 2 nav_msgs/msg/Path: poses in the map's world frame, each a
+// position (z 0) and a heading about z.
+struct RoutePath {
+  struct Pose {
+    double x = 0.0;
+    double y = 0.0;
+    double yaw = 0.0;  // radians, counter-clockwise from +x
+  };
+  std::uint32_t robot_id = 0;
+  std::string frame_id;       // header.frame_id of the path and of every pose
+  std::int64_t stamp_ns = 0;  // header.stamp (of the path and every pose), ns since the Unix epoch
+  std::vector<Pose> poses;
+};
+
 enum class DdsRole {
   robot,    // writes heartbeats, choices, digests, plans, progress, replan acks and commits;
             // reads all of them but plans (its own replica holds every plan)
@@ -73,6 +88,9 @@ class DdsNode final : public Transport {
   void publish(const ReplanAck& message) override;
   void publish(const ReplanCommit& message) override;
   void publish(const CoverageState& message);
+  // Robot role only: publishes `path` on msg::routePathTopic(path.robot_id) as a
+  // nav_msgs/msg/Path (the writer is made on the first call; one robot id per node).
+  void publish(const RoutePath& path);
 
   // Where the report of a failed write goes (one line, the first failure on each topic); none
   // by default. Set it before publishing, from the owner's thread.
@@ -82,7 +100,7 @@ class DdsNode final : public Transport {
   std::string failedWrites() const;
 
   // Waits up to `timeout` until every matched reader has acknowledged everything this node's
-  // reliable writers wrote (choices, digests, plans, progress, coverage), so that what was sent
+  // reliable writers wrote (choices, digests, plans, progress, coverage, route paths), so that what was sent
   // last is not lost when the process ends right after. Returns false on timeout.
   bool flush(std::chrono::milliseconds timeout);
 

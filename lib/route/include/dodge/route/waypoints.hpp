@@ -7,6 +7,7 @@
 #include <ostream>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,15 @@ void writeRoutesCsvFile(const std::filesystem::path& path, const map::CellGrid& 
                         std::span<const RobotRoute> routes);
 void writeRoutesJsonFile(const std::filesystem::path& path, const map::CellGrid& grid,
                          std::span<const RobotRoute> routes);
+
+// A waypoint of a route as a navigation stack takes it: the mini-cell's centre in the map's world
+// frame and the heading towards the next waypoint (radians about z; the last keeps the one
+// before, a one-waypoint route heads along +x).
+struct PathPose {
+  map::WorldPoint position;
+  double yaw = 0.0;
+};
+std::vector<PathPose> pathPoses(const map::CellGrid& grid, const Route& route);
 
 // One robot's route in the shape of a ROS 2 nav_msgs/msg/Path as `ros2 topic echo` prints it
 // (YAML): header.frame_id, then poses, each a geometry_msgs/PoseStamped with the waypoint's
