@@ -35,7 +35,8 @@ target_compile_definitions(fleet_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
   DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>"
   DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>")
-add_dependencies(fleet_test dodge-agent dodge-monitor)
+# dodge too: deploy/launch-local.sh, which one test runs, normalizes the mission with it.
+add_dependencies(fleet_test dodge-agent dodge-monitor dodge)
 dodge_set_warnings(fleet_test)
 gtest_discover_tests(fleet_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS system

@@ -216,6 +216,70 @@ TEST(Fleet, RobotsStartedInShuffledOrderAndLateStillComplete) {
   expectCompleteMission(fleet, monitor, agents, 4, 45s);
 }
 
+// The shipped depot floor as a user starts it: deploy/launch-local.sh 8 --mission
+// configs/missions/depot-8.yaml. A SLAM-style map at 0.05 m per pixel, resampled for a 0.5 m
+// tool and a 0.25 m radius, with free space no robot can reach: the fleet covers the reachable
+// area, every daemon says what it left out, and each route is the single-process plan's.
+TEST(Fleet, EightRobotsOnTheDepotFloorStartedByLaunchLocalCoverTheReachableArea) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const fs::path build = fs::path(DODGE_AGENT_BIN).parent_path().parent_path();
+  const fs::path mission_file = fs::path(DODGE_CONFIGS_DIR) / "missions" / "depot-8.yaml";
+  ChildProcess launch({"/bin/bash", (fs::path(DODGE_CONFIGS_DIR).parent_path() / "deploy" / "launch-local.sh").string(),
+                       "8", "--mission", mission_file.string(), "--domain", std::to_string(domainId()), "--out",
+                       out.string(), "--speed", "400"},
+                      dir.path() / "launch.log", {"DODGE_BUILD_DIR=" + build.string()});
+  auto code = launch.waitFor(90s);
+  if (!code) {
+    launch.signal(SIGTERM);  // the script stops its daemons on TERM; SIGKILL would orphan them
+    code = launch.waitFor(10s);
+  }
+  const auto logs = [&] {
+    std::ostringstream all;
+    all << launch.output();
+    for (int id = 0; id < 8; ++id) {
+      std::ifstream in(out / ("agent-" + std::to_string(id) + ".log"));
+      all << "---- agent " << id << "\n" << in.rdbuf();
+    }
+    return all.str();
+  };
+  ASSERT_EQ(code, 0) << logs();
+  std::ifstream in(out / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["complete"], true);
+  EXPECT_EQ(report["coverage_fraction"], 1.0);
+  EXPECT_EQ(report["replicas_agree"], true) << report.dump(1);
+  ASSERT_EQ(report["robots"].size(), 8u);
+
+  const dodge::config::Mission depot = dodge::config::loadMission(mission_file);
+  ASSERT_FALSE(depot.unreachable.empty()) << "the depot is meant to hold free space no start reaches";
+  for (int id = 0; id < 8; ++id) {
+    std::ifstream agent_log(out / ("agent-" + std::to_string(id) + ".log"));
+    std::ostringstream text;
+    text << agent_log.rdbuf();
+    EXPECT_NE(text.str().find("cannot be reached from any start: left out of the plan"), std::string::npos) << text.str();
+    EXPECT_NE(text.str().find("peers' digests differing 0"), std::string::npos) << text.str();
+  }
+  dodge::policy::DodgeOptions options;
+  options.policy = depot.policy;
+  options.block = depot.planning.block;
+  options.gamma = depot.planning.gamma;
+  options.post_pass = depot.planning.post_pass;
+  std::vector<dodge::map::CellId> starts;
+  for (const auto& r : depot.robots) starts.push_back(depot.grid.id(r.cell));
+  const dodge::plan::Partition single =
+      dodge::policy::DodgePlanner(options).plan({&depot.grid, starts, depot.planning.seed});
+  std::size_t cells = 0;
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    cells += single.subareas[k].cells.size();
+    EXPECT_EQ(report["robots"][k]["route_length"].get<std::size_t>(), 4 * single.subareas[k].cells.size())
+        << "robot " << k;
+    EXPECT_EQ(routeLines(out / ("route-" + std::to_string(depot.robots[k].id) + ".csv")),
+              4 * static_cast<int>(single.subareas[k].cells.size()));
+  }
+  EXPECT_EQ(report["coverable_mini_cells"].get<std::size_t>(), 4 * cells);
+}
+
 TEST(Fleet, ARobotWithAnotherMissionIsRefusedAndTheFleetGoesOnWithoutIt) {
   Fleet fleet;
   const dodge::config::Mission ours = testMission("yard-4.yaml");
