@@ -166,6 +166,18 @@ void expectCompleteMission(Fleet& fleet, ChildProcess& monitor, std::vector<Chil
   EXPECT_GE(report["ratio"].get<double>(), 1.0);
 }
 
+// What the learned planner makes of `mission` in one process, with the mission's options.
+dodge::plan::Partition singleProcessPlan(const dodge::config::Mission& mission) {
+  dodge::policy::DodgeOptions options;
+  options.policy = mission.policy;
+  options.block = mission.planning.block;
+  options.gamma = mission.planning.gamma;
+  options.post_pass = mission.planning.post_pass;
+  std::vector<dodge::map::CellId> starts;
+  for (const auto& r : mission.robots) starts.push_back(mission.grid.id(r.cell));
+  return dodge::policy::DodgePlanner(options).plan({&mission.grid, starts, mission.planning.seed});
+}
+
 // The yard plans on 2 x 2 blocks (auto); each robot's route is that of the single-process
 // learned planner's subarea on the same mission.
 TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
@@ -180,15 +192,8 @@ TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
   const nlohmann::json report = fleet.report();
   EXPECT_EQ(report["rejected_total"], 0) << fleet.logs();
 
-  dodge::policy::DodgeOptions options;
-  options.policy = yard.policy;
-  options.block = yard.planning.block;
-  options.gamma = yard.planning.gamma;
-  options.post_pass = yard.planning.post_pass;
-  std::vector<dodge::map::CellId> starts;
-  for (const auto& r : yard.robots) starts.push_back(yard.grid.id(r.cell));
-  const dodge::plan::Partition single = dodge::policy::DodgePlanner(options).plan({&yard.grid, starts, yard.planning.seed});
-  for (std::size_t k = 0; k < starts.size(); ++k) {
+  const dodge::plan::Partition single = singleProcessPlan(yard);
+  for (std::size_t k = 0; k < yard.robots.size(); ++k) {
     EXPECT_EQ(report["robots"][k]["route_length"].get<std::size_t>(), 4 * single.subareas[k].cells.size()) << "robot " << k;
   }
 }
@@ -260,17 +265,9 @@ TEST(Fleet, EightRobotsOnTheDepotFloorStartedByLaunchLocalCoverTheReachableArea)
     EXPECT_NE(text.str().find("cannot be reached from any start: left out of the plan"), std::string::npos) << text.str();
     EXPECT_NE(text.str().find("peers' digests differing 0"), std::string::npos) << text.str();
   }
-  dodge::policy::DodgeOptions options;
-  options.policy = depot.policy;
-  options.block = depot.planning.block;
-  options.gamma = depot.planning.gamma;
-  options.post_pass = depot.planning.post_pass;
-  std::vector<dodge::map::CellId> starts;
-  for (const auto& r : depot.robots) starts.push_back(depot.grid.id(r.cell));
-  const dodge::plan::Partition single =
-      dodge::policy::DodgePlanner(options).plan({&depot.grid, starts, depot.planning.seed});
+  const dodge::plan::Partition single = singleProcessPlan(depot);
   std::size_t cells = 0;
-  for (std::size_t k = 0; k < starts.size(); ++k) {
+  for (std::size_t k = 0; k < depot.robots.size(); ++k) {
     cells += single.subareas[k].cells.size();
     EXPECT_EQ(report["robots"][k]["route_length"].get<std::size_t>(), 4 * single.subareas[k].cells.size())
         << "robot " << k;
