@@ -4,6 +4,7 @@ dodge_add_gtest(cell_graph_test SOURCES unit/map/cell_graph_test.cpp LIBS dodge:
 dodge_add_gtest(map_io_test SOURCES unit/map/map_io_test.cpp LIBS dodge::map)
 dodge_add_gtest(reachable_test SOURCES unit/map/reachable_test.cpp LIBS dodge::map)
 dodge_add_gtest(footprint_test SOURCES unit/map/footprint_test.cpp LIBS dodge::map)
+dodge_add_gtest(map_fuzz_test SOURCES unit/map/map_fuzz_test.cpp LIBS dodge::map dodge::config)
 dodge_add_gtest(mission_test SOURCES unit/config/mission_test.cpp LIBS dodge::config dodge::policy)
 dodge_add_gtest(terrain_test SOURCES unit/map/terrain_test.cpp LIBS dodge::map)
 dodge_add_gtest(stc_test SOURCES unit/route/stc_test.cpp LIBS dodge::route)

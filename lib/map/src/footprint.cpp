@@ -20,7 +20,9 @@ std::string metres(double v) {
 // the distance to the nearest obstacle in that row, then the nearest over the rows within r.
 std::vector<std::uint8_t> inflate(const MiniCellMask& in, double r) {
   const int rows = in.rows, cols = in.cols;
-  const int reach = static_cast<int>(std::floor(r));
+  // A reach beyond the map's extent blocks nothing more; capped, the cast cannot overflow for a
+  // radius of absurdly many pixels (a map YAML with a resolution near 0).
+  const int reach = static_cast<int>(std::floor(std::min(r, static_cast<double>(rows) + cols)));
   const int far = std::numeric_limits<int>::max() / 4;
   std::vector<int> along(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), far);
   for (int y = 0; y < rows; ++y) {
