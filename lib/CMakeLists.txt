@@ -45,7 +45,7 @@ dodge_add_library(NAME route
 dodge_add_library(NAME plan
   SOURCES plan/src/planner.cpp plan/src/registry.cpp plan/src/metrics.cpp plan/src/voronoi_planner.cpp
           plan/src/darp_planner.cpp plan/src/mfc_planner.cpp plan/src/awstc_planner.cpp plan/src/cut_cells.cpp
-          plan/src/overlap_trim.cpp plan/src/balance.cpp plan/src/blocks.cpp
+          plan/src/overlap_trim.cpp plan/src/balance.cpp plan/src/blocks.cpp plan/src/bottleneck.cpp
   PUBLIC dodge::map)
 
 # The learned policy: environment, layers, network, policy file, episodes, the DODGE planner.

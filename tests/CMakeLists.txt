@@ -15,6 +15,7 @@ dodge_add_gtest(darp_planner_test SOURCES unit/plan/darp_planner_test.cpp LIBS d
 dodge_add_gtest(tree_planners_test SOURCES unit/plan/tree_planners_test.cpp LIBS dodge::plan)
 dodge_add_gtest(overlap_trim_test SOURCES unit/plan/overlap_trim_test.cpp LIBS dodge::plan)
 dodge_add_gtest(balance_test SOURCES unit/plan/balance_test.cpp LIBS dodge::plan)
+dodge_add_gtest(bottleneck_test SOURCES unit/plan/bottleneck_test.cpp LIBS dodge::plan dodge::map)
 dodge_add_gtest(blocks_test SOURCES unit/plan/blocks_test.cpp LIBS dodge::plan)
 dodge_add_gtest(plan_io_test SOURCES unit/io/plan_io_test.cpp LIBS dodge::io)
 dodge_add_gtest(cli_test SOURCES unit/cli/cli_test.cpp LIBS dodge::cli dodge::planners dodge::route)

@@ -157,6 +157,7 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
   record.metrics = plan::computeMetrics(s.grid, record.partition);
   record.unreachable = s.unreachable;
   record.unreachable_regions = s.unreachable_regions;
+  record.bound = plan::bottleneckBound(s.grid, s.starts);
   record.metrics.plan_seconds = std::chrono::duration<double>(t1 - t0).count();
   for (std::size_t k = 0; k < s.starts.size(); ++k) {
     record.routes.push_back({s.robot_ids[k], route::buildStcRoute(s.grid, record.partition.subareas[k].cells, s.starts[k])});
@@ -201,6 +202,19 @@ void reportUnreachable(std::ostream& err, const Scenario& s) {
         << r.last.col;
   }
   err << '\n';
+}
+
+// When a one-cell passage, not the rounding, limits every plan: what and where, on stderr.
+void reportBound(std::ostream& err, const Scenario& s, const io::PlanRecord& record) {
+  const plan::BottleneckBound& b = record.bound;
+  if (b.passage == map::kNoCell) return;
+  const map::Cell c = s.grid.cell(b.passage);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "dodge plan: %d free cells hang off the map through cell (%d, %d) and hold no start, so one robot holds them "
+                "and that cell: no split into connected subareas without shared cells gets below %d cells or ratio %.4f here\n",
+                b.behind, c.row, c.col, b.cells, b.ratio());
+  err << line;
 }
 
 // The files --out, --svg and --routes ask for.
@@ -248,6 +262,7 @@ int planCommand(const std::vector<std::string>& argv, std::ostream& out, std::os
   const plan::Problem problem{&s.grid, s.starts, static_cast<std::uint64_t>(args.integer("--seed", 0, 1LL << 62, 1))};
   int block = 0;
   const io::PlanRecord record = planScenario(s, *planner, problem, err, block);
+  reportBound(err, s, record);
   printPlan(out, s, record, block);
   writeRequestedFiles(out, args, s, record);
   return record.metrics.full_coverage ? exit_status::kOk : exit_status::kFailed;

@@ -40,6 +40,8 @@ nlohmann::json planToJson(const PlanRecord& r) {
     regions.push_back({{"cells", region.cells}, {"first", {region.first.row, region.first.col}}, {"last", {region.last.row, region.last.col}}});
   }
   const double cell_m = 2.0 * geo.resolution;
+  nlohmann::json passage = nullptr;
+  if (r.bound.passage != map::kNoCell) passage = {g.cell(r.bound.passage).row, g.cell(r.bound.passage).col};
   return {{"planner", r.planner},
           {"map",
            {{"source", r.map_source},
@@ -48,6 +50,7 @@ nlohmann::json planToJson(const PlanRecord& r) {
             {"resolution", geo.resolution},
             {"origin", {geo.origin_x, geo.origin_y, geo.origin_yaw}}}},
           {"metrics", metricsToJson(r.metrics)},
+          {"bound", {{"cells", r.bound.cells}, {"ratio", r.bound.ratio()}, {"behind", r.bound.behind}, {"passage", passage}}},
           {"subareas", std::move(subareas)},
           {"routes", route::routesToJson(g, r.routes)},
           {"unreachable",

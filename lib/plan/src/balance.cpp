@@ -67,6 +67,43 @@ class Balancer {
     return false;
   }
 
+  // When no single cell can move (step() is false): a piece of a larger subarea that hangs off
+  // the rest through one of its cut cells (one part beyond the cut cell, or the cut cell with
+  // every part beyond it) moves whole to a subarea it touches that has more than the piece's
+  // size fewer cells, so the sum of squared sizes still falls. That is how a subarea reaching
+  // into a corridor hands the corridor's far part to the subarea at its other end. Largest giver
+  // first; the piece leaving the two sizes closest, then the smaller receiver, then the lower
+  // cut cell, then the lower receiver index.
+  bool pieceStep() {
+    const std::size_t smallest = size(order_.back());
+    for (const std::size_t a : order_) {
+      if (size(a) < smallest + 2) return false;
+      refreshCuts(a);
+      Piece best;
+      for (const map::CellId c : subareas_[a].cells) {
+        const auto cc = static_cast<std::size_t>(c);
+        if (c == starts_[a] || holders_[cc] != 1 || !cut_[a * n_ + cc]) continue;
+        splitAt(a, c);
+        const std::size_t parts = part_start_.size() - 1;
+        for (std::size_t k = 0; k < parts; ++k) {
+          piece_.assign(part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k]),
+                        part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k + 1]));
+          considerPiece(a, c, best);
+        }
+        // With c: every part, since c is what holds them to the rest.
+        piece_ = part_cells_;
+        piece_.push_back(c);
+        considerPiece(a, c, best);
+      }
+      if (best.receiver != kNone) {
+        std::sort(best.cells.begin(), best.cells.end());
+        for (const map::CellId x : best.cells) move(a, best.receiver, x);
+        return true;
+      }
+    }
+    return false;
+  }
+
   int moved() const { return moved_; }
 
  private:
@@ -134,6 +171,81 @@ class Balancer {
   }
 
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  struct Piece {
+    std::size_t receiver = kNone;
+    std::size_t gap = 0;  // |giver's size - receiver's size| after the move
+    map::CellId cut = map::kNoCell;
+    std::vector<map::CellId> cells;
+  };
+
+  // The cells of a without c that its start no longer reaches, grouped into 4-connected parts:
+  // part k is part_cells_[part_start_[k] .. part_start_[k + 1]).
+  void splitAt(std::size_t a, map::CellId c) {
+    ++stamp_;
+    if (mark_.size() != n_) mark_.assign(n_, 0);
+    const auto inA = [&](map::CellId x) { return x != map::kNoCell && x != c && holds(a, x); };
+    // Reached from the start: marked stamp_.
+    queue_.assign(1, starts_[a]);
+    mark_[static_cast<std::size_t>(starts_[a])] = stamp_;
+    for (std::size_t q = 0; q < queue_.size(); ++q) {
+      for (const map::CellId nb : graph_.neighbours(queue_[q])) {
+        if (!inA(nb) || mark_[static_cast<std::size_t>(nb)] == stamp_) continue;
+        mark_[static_cast<std::size_t>(nb)] = stamp_;
+        queue_.push_back(nb);
+      }
+    }
+    part_cells_.clear();
+    part_start_.assign(1, 0);
+    for (const map::CellId x : subareas_[a].cells) {
+      if (x == c || mark_[static_cast<std::size_t>(x)] == stamp_) continue;
+      const std::size_t first = part_cells_.size();
+      part_cells_.push_back(x);
+      mark_[static_cast<std::size_t>(x)] = stamp_;
+      for (std::size_t q = first; q < part_cells_.size(); ++q) {
+        for (const map::CellId nb : graph_.neighbours(part_cells_[q])) {
+          if (!inA(nb) || mark_[static_cast<std::size_t>(nb)] == stamp_) continue;
+          mark_[static_cast<std::size_t>(nb)] = stamp_;
+          part_cells_.push_back(nb);
+        }
+      }
+      part_start_.push_back(part_cells_.size());
+    }
+  }
+
+  // piece_ (cut off from a's start at cut cell c) as a move from a to each subarea it touches.
+  void considerPiece(std::size_t a, map::CellId c, Piece& best) {
+    const std::size_t p = piece_.size();
+    if (p == 0 || p + size(order_.back()) >= size(a)) return;
+    for (const map::CellId x : piece_) {
+      if (holders_[static_cast<std::size_t>(x)] != 1) return;  // a shared cell stays where it is
+    }
+    receivers_.clear();
+    for (const map::CellId x : piece_) {
+      for (const map::CellId nb : graph_.neighbours(x)) {
+        if (nb == map::kNoCell || holders(nb) == 0) continue;
+        forHolders(nb, [&](std::size_t y) {
+          if (y != a) receivers_.push_back(y);
+        });
+      }
+    }
+    std::sort(receivers_.begin(), receivers_.end());
+    receivers_.erase(std::unique(receivers_.begin(), receivers_.end()), receivers_.end());
+    for (const std::size_t y : receivers_) {
+      if (p + size(y) >= size(a)) continue;  // the sum of squared sizes would not fall
+      const std::size_t left = size(a) - p;
+      const std::size_t right = size(y) + p;
+      const std::size_t gap = left > right ? left - right : right - left;
+      const bool better = best.receiver == kNone || gap < best.gap ||
+                          (gap == best.gap && (size(y) < size(best.receiver) ||
+                                               (size(y) == size(best.receiver) && (c < best.cut || (c == best.cut && y < best.receiver)))));
+      if (!better) continue;
+      best.receiver = y;
+      best.gap = gap;
+      best.cut = c;
+      best.cells = piece_;
+    }
+  }
 
   // The robots holding cell c, in ascending order for a shared cell.
   template <typename F>
@@ -247,6 +359,10 @@ class Balancer {
   std::vector<std::uint8_t> dirty_;        // per robot: changed since can_ was last brought up to date
   std::vector<std::size_t> from_, layer_, next_, chain_;
   std::vector<std::tuple<std::size_t, std::size_t, map::CellId>> done_;  // (from, to, cell) this chain
+  std::vector<int> mark_;  // per cell: == stamp_ when visited by the current splitAt
+  int stamp_ = 0;
+  std::vector<map::CellId> queue_, part_cells_, piece_;
+  std::vector<std::size_t> part_start_, receivers_;
   int moved_ = 0;
 };
 
@@ -256,7 +372,7 @@ int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> star
   detail::checkPostPassInput("balanceSubareas", grid, starts, partition);
   Balancer balancer(grid, starts, partition.subareas);
   // Each step lowers the sum of squared sizes by at least two, so this ends.
-  while (balancer.step()) {
+  while (balancer.step() || balancer.pieceStep()) {
   }
   return balancer.moved();
 }

@@ -102,6 +102,25 @@ TEST(BalanceSubareas, NeverMovesAStartOrACellItsSubareaNeeds) {
   EXPECT_EQ(q.subareas[1].cells, (std::vector<map::CellId>{5}));
 }
 
+// Robot 0 holds the top corridor from its start at the right end; robot 1 comes up the shaft and
+// touches it only at (0, 3), a cut cell of robot 0, so no single cell can move (8 against 3).
+// The piece that hangs off robot 0's rest there, (0, 0)-(0, 3), touches robot 1 and moves whole:
+// 4 against 7, the best any connected split has (robot 1 must hold (0, 3) to reach the far end).
+TEST(BalanceSubareas, MovesAPieceBeyondACutCellWhenNoSingleCellCan) {
+  const map::CellGrid g = map::parseTextMap(
+      ".......0\n"
+      "###.####\n"
+      "###.####\n"
+      "###1####\n", "shaft").grid;
+  const std::vector<map::CellId> starts{g.id({0, 7}), g.id({3, 3})};
+  Partition p = partitionOf({{0, 1, 2, 3, 4, 5, 6, 7}, {g.id({1, 3}), g.id({2, 3}), g.id({3, 3})}});
+  const Partition before = p;
+  EXPECT_EQ(balanceSubareas(g, starts, p), 4);
+  EXPECT_EQ(p.subareas[0].cells, (std::vector<map::CellId>{4, 5, 6, 7}));
+  EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{0, 1, 2, 3, g.id({1, 3}), g.id({2, 3}), g.id({3, 3})}));
+  EXPECT_TRUE(isBalanced(g, starts, before, p));
+}
+
 // A cell two subareas share stays in both: the balance moves only cells one subarea holds. Here
 // the subareas meet only at the shared cell 4, and robot 0 cannot spare cell 3 without losing 4,
 // so nothing moves although the sizes are 5 and 2.

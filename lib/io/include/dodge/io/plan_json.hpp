@@ -15,6 +15,7 @@
 
 #include "dodge/map/cell_grid.hpp"
 #include "dodge/map/reachable.hpp"
+#include "dodge/plan/bottleneck.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
 #include "dodge/route/waypoints.hpp"
@@ -34,6 +35,7 @@ struct PlanRecord {
   plan::Metrics metrics;
   std::vector<map::CellId> unreachable;            // free cells of the map left out, ascending
   std::vector<map::FreeRegion> unreachable_regions;  // their regions, largest first
+  plan::BottleneckBound bound;  // the best any connected split without shared cells can do here
 };
 
 nlohmann::json metricsToJson(const plan::Metrics& metrics);
