@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 
 #include "dodge/core/error.hpp"
@@ -31,8 +32,9 @@ TEST(Footprint, InflationBlocksWhatLiesWithinTheRadius) {
   EXPECT_EQ(blockedCount(applyFootprint(m, {0.0, 0.0}, "m")), 1);
 }
 
-// A mini-cell of the tool width is free only when every pixel it overlaps is; the origin (the
-// lower-left corner) stays, so the strip at the top that is narrower than a tool width goes.
+// A mini-cell of the tool width is free only when every pixel it overlaps is. Where no placement
+// of the grid keeps more free cells, the origin (the lower-left corner) stays, so the strip at the
+// top that is narrower than a tool width goes.
 TEST(Footprint, ResamplingKeepsTheOriginAndBlocksOnAnyPixel) {
   MiniCellMask m = freeMask(10, 10, 0.1);
   m.geometry.origin_x = 2.0;
@@ -57,6 +59,36 @@ TEST(Footprint, ResamplingKeepsTheOriginAndBlocksOnAnyPixel) {
   ASSERT_EQ(odd.cols, 4);
   EXPECT_EQ(odd.obstacle[3 * 4 + 1], 1);  // x 0.25-0.5 m overlaps pixel 4
   EXPECT_EQ(odd.obstacle[3 * 4 + 2], 0);  // x 0.5-0.75 m does not
+}
+
+// A corridor 4 pixels (one cell) high whose lower edge is 1 pixel above the image's: a grid from
+// the corner cuts it in half and keeps no free cell; one pixel higher it holds the whole corridor.
+TEST(Footprint, ResamplingPlacesTheGridWhereTheLargestFreeRegionIsLargest) {
+  MiniCellMask m = freeMask(13, 16, 0.1);
+  m.geometry.origin_x = 2.0;
+  m.geometry.origin_y = -1.0;
+  for (int r = 0; r < 13; ++r) {
+    const int from_bottom = 12 - r;
+    const bool corridor = from_bottom >= 1 && from_bottom <= 4;
+    for (int c = 0; c < 16; ++c) m.obstacle[static_cast<std::size_t>(r * 16 + c)] = corridor ? 0 : 1;
+  }
+  const MiniCellMask out = applyFootprint(m, {0.2, 0.0}, "m");
+  ASSERT_EQ(out.rows, 6);
+  ASSERT_EQ(out.cols, 8);
+  EXPECT_DOUBLE_EQ(out.geometry.origin_x, 2.0);
+  EXPECT_DOUBLE_EQ(out.geometry.origin_y, -0.9);
+  for (int r = 0; r < out.rows; ++r) {
+    for (int c = 0; c < out.cols; ++c) {
+      EXPECT_EQ(out.obstacle[static_cast<std::size_t>(r * 8 + c)], r >= 4 ? 0 : 1) << "mini-cell " << r << ", " << c;
+    }
+  }
+  const CellGrid grid = CellGrid::fromMiniCells(out.rows, out.cols, out.obstacle, out.geometry);
+  EXPECT_EQ(grid.freeCount(), 4);
+  // Rotated by the origin's yaw, the grid moves along the image's own axes.
+  m.geometry.origin_yaw = std::numbers::pi / 2;
+  const MiniCellMask turned = applyFootprint(m, {0.2, 0.0}, "m");
+  EXPECT_NEAR(turned.geometry.origin_x, 2.0 - 0.1, 1e-12);
+  EXPECT_NEAR(turned.geometry.origin_y, -1.0, 1e-12);
 }
 
 TEST(Footprint, BadValuesAreNamed) {

@@ -5,8 +5,11 @@
 // inflation layer does (a pixel is blocked when an obstacle or unknown pixel lies within the
 // radius of its centre), then resampled so that one mini-cell is one tool width: a resampled
 // mini-cell is free only when every pixel it overlaps is free after inflation, so the robot's
-// centre may stand anywhere in it. The lower-left corner (the map origin) stays where it is; a
-// strip at the top and right narrower than a tool width is dropped.
+// centre may stand anywhere in it. The resampled grid starts a whole number of pixels right of
+// and above the image's lower-left corner (less than a cell), where its largest 4-connected
+// region of free cells is largest (ties: more free cells, then the smaller offsets, so an aligned
+// map keeps its corner); its origin moves by as much. Strips at the edges narrower than a tool
+// width are dropped.
 
 #include <cstdint>
 #include <string>
