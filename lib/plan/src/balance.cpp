@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
+#include <utility>
 #include <tuple>
 
 #include "cut_cells.hpp"
@@ -80,21 +82,7 @@ class Balancer {
       if (size(a) < smallest + 2) return false;
       refreshCuts(a);
       Piece best;
-      for (const map::CellId c : subareas_[a].cells) {
-        const auto cc = static_cast<std::size_t>(c);
-        if (c == starts_[a] || holders_[cc] != 1 || !cut_[a * n_ + cc]) continue;
-        splitAt(a, c);
-        const std::size_t parts = part_start_.size() - 1;
-        for (std::size_t k = 0; k < parts; ++k) {
-          piece_.assign(part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k]),
-                        part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k + 1]));
-          considerPiece(a, c, best);
-        }
-        // With c: every part, since c is what holds them to the rest.
-        piece_ = part_cells_;
-        piece_.push_back(c);
-        considerPiece(a, c, best);
-      }
+      forEachPiece(a, [&](map::CellId c) { considerPiece(a, c, best); });
       if (best.receiver != kNone) {
         std::sort(best.cells.begin(), best.cells.end());
         for (const map::CellId x : best.cells) move(a, best.receiver, x);
@@ -104,9 +92,88 @@ class Balancer {
     return false;
   }
 
+  // Every piece (as pieceStep finds them) of every subarea at least two cells larger than the
+  // smallest, largest giver first, with every smaller subarea it touches, whatever the sizes
+  // after; then every cell a neighbour could give the largest subarea: what balanceSubareas
+  // tries ahead when no step is left. Call after step() and
+  // pieceStep() have returned false.
+  struct PieceMove {
+    std::size_t giver = 0;
+    std::size_t receiver = 0;
+    std::vector<map::CellId> cells;  // ascending
+  };
+  std::vector<PieceMove> pieces() {
+    std::vector<PieceMove> out;
+    const std::size_t smallest = size(order_.back());
+    for (const std::size_t a : order_) {
+      if (size(a) < smallest + 2) break;
+      refreshCuts(a);
+      forEachPiece(a, [&](map::CellId) {
+        if (!touchingReceivers(a)) return;
+        std::vector<map::CellId> cells = piece_;
+        std::sort(cells.begin(), cells.end());
+        for (const std::size_t y : receivers_) {
+          if (size(y) < size(a)) out.push_back({a, y, cells});
+        }
+      });
+    }
+    // A neighbour's single cell to the largest subarea: when every cell of the largest is a cut
+    // cell (a chain), one cell more can close a loop and free a whole stretch of it to move.
+    const std::size_t largest = order_.front();
+    for (std::size_t x = 0; x < subareas_.size(); ++x) {
+      if (x == largest) continue;
+      refreshCuts(x);
+      for (const map::CellId c : subareas_[x].cells) {
+        if (movable(x, c) && touches(largest, c)) out.push_back({x, largest, {c}});
+      }
+    }
+    return out;
+  }
+
   int moved() const { return moved_; }
 
  private:
+  // Calls f(c) with piece_ set to each piece of a at each of its cut cells c (not its start, held
+  // by a alone): each part beyond c alone, then c with all of them, since c is what holds them
+  // to the rest.
+  template <typename F>
+  void forEachPiece(std::size_t a, F&& f) {
+    for (const map::CellId c : subareas_[a].cells) {
+      const auto cc = static_cast<std::size_t>(c);
+      if (c == starts_[a] || holders_[cc] != 1 || !cut_[a * n_ + cc]) continue;
+      splitAt(a, c);
+      const std::size_t parts = part_start_.size() - 1;
+      for (std::size_t k = 0; k < parts; ++k) {
+        piece_.assign(part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k]),
+                      part_cells_.begin() + static_cast<std::ptrdiff_t>(part_start_[k + 1]));
+        f(c);
+      }
+      piece_ = part_cells_;
+      piece_.push_back(c);
+      f(c);
+    }
+  }
+
+  // receivers_ = the subareas other than a next to piece_, ascending; false when piece_ holds a
+  // shared cell (which stays where it is) or touches none.
+  bool touchingReceivers(std::size_t a) {
+    receivers_.clear();
+    for (const map::CellId x : piece_) {
+      if (holders_[static_cast<std::size_t>(x)] != 1) return false;
+    }
+    for (const map::CellId x : piece_) {
+      for (const map::CellId nb : graph_.neighbours(x)) {
+        if (nb == map::kNoCell || holders(nb) == 0) continue;
+        forHolders(nb, [&](std::size_t y) {
+          if (y != a) receivers_.push_back(y);
+        });
+      }
+    }
+    std::sort(receivers_.begin(), receivers_.end());
+    receivers_.erase(std::unique(receivers_.begin(), receivers_.end()), receivers_.end());
+    return !receivers_.empty();
+  }
+
   // Breadth-first from a over can_: the first layer holding a subarea with at least two cells
   // fewer than a; its smallest (then lowest index) is the receiver. chain_ = a, ..., receiver.
   bool findChain(std::size_t a) {
@@ -216,21 +283,7 @@ class Balancer {
   // piece_ (cut off from a's start at cut cell c) as a move from a to each subarea it touches.
   void considerPiece(std::size_t a, map::CellId c, Piece& best) {
     const std::size_t p = piece_.size();
-    if (p == 0 || p + size(order_.back()) >= size(a)) return;
-    for (const map::CellId x : piece_) {
-      if (holders_[static_cast<std::size_t>(x)] != 1) return;  // a shared cell stays where it is
-    }
-    receivers_.clear();
-    for (const map::CellId x : piece_) {
-      for (const map::CellId nb : graph_.neighbours(x)) {
-        if (nb == map::kNoCell || holders(nb) == 0) continue;
-        forHolders(nb, [&](std::size_t y) {
-          if (y != a) receivers_.push_back(y);
-        });
-      }
-    }
-    std::sort(receivers_.begin(), receivers_.end());
-    receivers_.erase(std::unique(receivers_.begin(), receivers_.end()), receivers_.end());
+    if (p == 0 || p + size(order_.back()) >= size(a) || !touchingReceivers(a)) return;
     for (const std::size_t y : receivers_) {
       if (p + size(y) >= size(a)) continue;  // the sum of squared sizes would not fall
       const std::size_t left = size(a) - p;
@@ -368,13 +421,114 @@ class Balancer {
 
 }  // namespace
 
-int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
-  detail::checkPostPassInput("balanceSubareas", grid, starts, partition);
+namespace {
+
+// Single-cell and piece steps until none is left; the cells moved.
+int settle(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
   Balancer balancer(grid, starts, partition.subareas);
   // Each step lowers the sum of squared sizes by at least two, so this ends.
   while (balancer.step() || balancer.pieceStep()) {
   }
   return balancer.moved();
+}
+
+// (largest subarea, sum of squared sizes): what the look-ahead lowers.
+std::pair<std::size_t, long long> spread(const Partition& p) {
+  std::size_t most = 0;
+  long long squares = 0;
+  for (const Subarea& s : p.subareas) {
+    most = std::max(most, s.cells.size());
+    squares += static_cast<long long>(s.cells.size() * s.cells.size());
+  }
+  return {most, squares};
+}
+
+// Look-ahead: settles per balanceSubareas call, at most kLookaheadSettles and at most
+// kLookaheadCellSettles / cells (each settles a copy of the partition: on a 256 x 256 map that is
+// tens of milliseconds), how many hand-overs deep a trial goes and how many trials each depth
+// keeps. A warehouse floor (1,141 cells, 12 robots) reaches the rounding limit within these on 7
+// of 8 random starts in about a second.
+constexpr int kLookaheadSettles = 256;
+constexpr long kLookaheadCellSettles = 4'000'000;
+constexpr int kLookaheadDepth = 3;
+constexpr std::size_t kLookaheadBeam = 4;
+
+std::size_t smallestSize(const Partition& p) {
+  std::size_t least = static_cast<std::size_t>(-1);
+  for (const Subarea& s : p.subareas) least = std::min(least, s.cells.size());
+  return least;
+}
+
+struct Trial {
+  Partition partition;
+  int moved = 0;
+  std::pair<std::size_t, long long> spread;
+};
+
+// Beam search over hand-overs of whole pieces (see balanceSubareas) from `from`: each depth
+// settles every hand-over of the states kept, keeps the kLookaheadBeam with the smallest spread
+// for the next depth, and the smallest spread of all is the answer when below from's.
+std::optional<Trial> lookAhead(const map::CellGrid& grid, std::span<const map::CellId> starts, const Partition& from,
+                               int& settles) {
+  std::optional<Trial> best;
+  auto best_spread = spread(from);
+  std::vector<Trial> beam{{from, 0, spread(from)}};
+  for (int depth = 0; depth < kLookaheadDepth && settles > 0 && !beam.empty(); ++depth) {
+    std::vector<Trial> next;
+    for (const Trial& state : beam) {
+      if (state.spread.first < smallestSize(state.partition) + 2) continue;
+      Partition probe = state.partition;
+      Balancer balancer(grid, starts, probe.subareas);
+      if (balancer.step() || balancer.pieceStep()) continue;  // not settled: no look-ahead from here
+      for (const auto& c : balancer.pieces()) {
+        if (settles == 0) break;
+        --settles;
+        Trial trial{state.partition, state.moved, {}};
+        auto& give = trial.partition.subareas[c.giver].cells;
+        auto& take = trial.partition.subareas[c.receiver].cells;
+        for (const map::CellId x : c.cells) give.erase(std::lower_bound(give.begin(), give.end(), x));
+        take.insert(take.end(), c.cells.begin(), c.cells.end());
+        std::sort(take.begin(), take.end());
+        trial.moved += static_cast<int>(c.cells.size()) + settle(grid, starts, trial.partition);
+        trial.spread = spread(trial.partition);
+        if (trial.spread < best_spread) {
+          best_spread = trial.spread;
+          best = trial;
+        }
+        next.push_back(std::move(trial));
+      }
+    }
+    // The kLookaheadBeam smallest spreads, the first found on ties.
+    std::stable_sort(next.begin(), next.end(), [](const Trial& x, const Trial& y) { return x.spread < y.spread; });
+    if (next.size() > kLookaheadBeam) next.resize(kLookaheadBeam);
+    beam = std::move(next);
+  }
+  return best;
+}
+
+}  // namespace
+
+int balanceSubareas(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition) {
+  detail::checkPostPassInput("balanceSubareas", grid, starts, partition);
+  int moved = settle(grid, starts, partition);
+  // Stuck: a subarea hands one of its pieces to a smaller subarea it touches, even one that then
+  // becomes larger than the giver, the steps go on from there, and so on up to kLookaheadDepth
+  // hand-overs deep; the trial that ends with the smallest largest subarea (then sum of squared
+  // sizes), if smaller than now, is kept, and the look-ahead starts again from it. This moves an
+  // office behind a corridor to the neighbour at the corridor's mouth, which passes cells on.
+  // Deterministic: trials in the order found, within a fixed number of settles.
+  std::size_t cells = 0;
+  for (const Subarea& s : partition.subareas) cells += s.cells.size();
+  const std::size_t fair = partition.subareas.empty() ? 0 : (cells + partition.subareas.size() - 1) / partition.subareas.size();
+  int settles = static_cast<int>(std::min<long>(kLookaheadSettles, kLookaheadCellSettles / std::max<long>(1, static_cast<long>(cells))));
+  // At ceil(cells / m) the largest subarea cannot shrink: nothing to look for.
+  while (settles > 0 && spread(partition).first > fair) {
+    std::optional<Trial> best = lookAhead(grid, starts, partition, settles);
+    if (!best) break;
+    partition = std::move(best->partition);
+    moved += best->moved;
+  }
+  return moved;
 }
 
 PostPassResult runPostPass(const map::CellGrid& grid, std::span<const map::CellId> starts, Partition& partition,

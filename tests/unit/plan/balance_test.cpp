@@ -121,6 +121,27 @@ TEST(BalanceSubareas, MovesAPieceBeyondACutCellWhenNoSingleCellCan) {
   EXPECT_TRUE(isBalanced(g, starts, before, p));
 }
 
+// Robot 1 holds the bottom row from its start at (2, 2): (2, 1) is the only cell next to another
+// subarea and a cut cell, and the piece (2, 0)-(2, 1) would leave robot 2 with 4, no smaller
+// than robot 1 is, so no step moves anything (2, 4, 2). The look-ahead hands the piece over all
+// the same and goes on: robot 2 then passes (0, 1) to robot 0, and the largest has 3 cells, the
+// rounding limit of 8 cells among 3.
+TEST(BalanceSubareas, LooksAheadPastAHandOverThatIsNoBetterByItself) {
+  const map::CellGrid g = map::parseTextMap(
+      "#..#\n"
+      "#..#\n"
+      "....\n", "cup").grid;
+  const auto id = [&](int r, int c) { return g.id({r, c}); };
+  const std::vector<map::CellId> starts{id(1, 2), id(2, 2), id(1, 1)};
+  Partition p = partitionOf({{id(0, 2), id(1, 2)}, {id(2, 0), id(2, 1), id(2, 2), id(2, 3)}, {id(0, 1), id(1, 1)}});
+  const Partition before = p;
+  balanceSubareas(g, starts, p);
+  EXPECT_EQ(p.subareas[0].cells, (std::vector<map::CellId>{id(0, 1), id(0, 2), id(1, 2)}));
+  EXPECT_EQ(p.subareas[1].cells, (std::vector<map::CellId>{id(2, 2), id(2, 3)}));
+  EXPECT_EQ(p.subareas[2].cells, (std::vector<map::CellId>{id(1, 1), id(2, 0), id(2, 1)}));
+  EXPECT_TRUE(isBalanced(g, starts, before, p));
+}
+
 // A cell two subareas share stays in both: the balance moves only cells one subarea holds. Here
 // the subareas meet only at the shared cell 4, and robot 0 cannot spare cell 3 without losing 4,
 // so nothing moves although the sizes are 5 and 2.

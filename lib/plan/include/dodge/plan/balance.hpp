@@ -8,6 +8,13 @@
 // start and is not a cut cell of it, so both subareas stay 4-connected and keep their starts,
 // and the covered cells and the overlap do not change.
 //
+// When no single cell can move, a piece moves whole: the part of a larger subarea that hangs off
+// the rest through one of its cut cells goes to a subarea it touches that has more than its size
+// fewer cells. When nothing moves either way, a bounded look-ahead hands pieces (and single cells
+// to the largest subarea) over even where that alone is no better, goes on balancing from there
+// up to three hand-overs deep, and keeps the result if its largest subarea is smaller. Each of
+// these lowers the largest subarea or the sum of squared sizes, so the pass ends.
+//
 // This is not part of the paper: the policy decides where the subareas lie, and this pass only
 // shifts their borders. Deterministic (ties: smaller receiver, then the cell with more
 // neighbours in the receiver than in the giver, then lower cell id, then lower robot index).
