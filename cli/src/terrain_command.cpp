@@ -13,7 +13,7 @@ namespace dodge::cli::detail {
 namespace {
 
 constexpr const char* kTerrainHelp =
-    "usage: dodge terrain --terrain RxC:SEED [--robots N] [--resolution M] --out FILE\n"
+    "usage: dodge terrain --terrain RxC:SEED [--robots N] [--resolution M | --tool-width M] --out FILE\n"
     "\n"
     "Generates an outdoor-like terrain (paper, section V-A): R x C cells, 10% of them obstacles\n"
     "at random, the free space one 4-connected component; the same seed gives the same terrain\n"
@@ -23,6 +23,8 @@ constexpr const char* kTerrainHelp =
     "  --terrain RxC:SEED    size in cells and seed, e.g. 49x49:7\n"
     "  --robots N            also draw N distinct start cells (default 0)\n"
     "  --resolution M        metres per mini-cell of the written map (default 0.5)\n"
+    "  --tool-width M        the same, named for the robot: a terrain is made in cells, so its\n"
+    "                        mini-cell is one tool width (give one of the two)\n"
     "  --out FILE            FILE.yaml: ROS map_server map (YAML + PGM, starts printed);\n"
     "                        any other name: text map with the starts marked\n"
     "  --help                this text\n";
@@ -34,7 +36,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 int terrainCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
-  const Args args("dodge terrain", argv, {"--terrain", "--robots", "--resolution", "--out"}, {"--help"});
+  const Args args("dodge terrain", argv, {"--terrain", "--robots", "--resolution", "--tool-width", "--out"}, {"--help"});
   if (args.has("--help")) {
     out << kTerrainHelp;
     return 0;
@@ -45,7 +47,10 @@ int terrainCommand(const std::vector<std::string>& argv, std::ostream& out, std:
   if (!path) throw UsageError("dodge terrain: --out FILE is required");
   map::TerrainSpec spec = map::parseTerrainSpec(*spec_text, "--terrain");
   spec.robots = static_cast<int>(args.integer("--robots", 0, 10000, 0));
-  spec.resolution = args.positive("--resolution", 0.5);
+  if (args.value("--resolution") && args.value("--tool-width")) {
+    throw UsageError("dodge terrain: --tool-width: expected it or --resolution, found both\nhint: on a terrain they are the same: metres per mini-cell");
+  }
+  spec.resolution = args.value("--tool-width") ? args.positive("--tool-width", 0.5) : args.positive("--resolution", 0.5);
   const map::Terrain t = map::generateTerrain(spec);
 
   std::vector<map::RobotStart> starts;

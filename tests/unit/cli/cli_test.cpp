@@ -407,5 +407,16 @@ TEST(Cli, TerrainWritesARosMapThatLoadsBackIdentically) {
   EXPECT_EQ(dodge({"plan", "--map", dir.file("t.txt"), "--planner", "voronoi"}).status, 0);
 }
 
+// On a terrain the tool width is the mini-cell: --tool-width writes the map at that resolution,
+// as --resolution does; both at once is refused.
+TEST(Cli, TerrainTakesTheToolWidthAsItsMiniCell) {
+  TempDir dir;
+  ASSERT_EQ(dodge({"terrain", "--terrain", "12x9:2", "--tool-width", "0.4", "--out", dir.file("t.yaml")}).status, 0);
+  EXPECT_DOUBLE_EQ(map::loadMap(dir.file("t.yaml")).grid.geometry().resolution, 0.4);
+  const Result both = dodge({"terrain", "--terrain", "12x9:2", "--tool-width", "0.4", "--resolution", "0.5", "--out", dir.file("u.yaml")});
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("--tool-width: expected it or --resolution, found both"), std::string::npos) << both.err;
+}
+
 }  // namespace
 }  // namespace dodge::cli
