@@ -232,11 +232,13 @@ std::vector<std::pair<double, double>> csvPositions(const fs::path& file) {
 TEST(RosPath, ADaemonPublishesTheRouteItWrote) {
   loopback();
   dodge::testing_support::TempDir dir;
-  // One robot on a small terrain, driving fast.
+  // One robot on a small terrain. It drives its 144 mini-cells for about 3.6 s: the reader must
+  // be discovered before the daemon ends (transient local replays only while the writer lives),
+  // which on a loaded machine can take a second or two.
   const fs::path mission = dir.write("one.yaml",
                                      "map:\n  terrain: {rows: 6, cols: 6, seed: 2}\n"
                                      "robots:\n  - id: 4\n    start: {cell: [0, 0]}\n"
-                                     "execution: {speed_cells_per_s: 200}\n");
+                                     "execution: {speed_cells_per_s: 40}\n");
   PathReader reader(4);
   ASSERT_TRUE(reader.ready());
   dodge::testing_support::ChildProcess agent({DODGE_AGENT_BIN, "--mission", mission.string(), "--id", "4", "--domain",

@@ -40,6 +40,10 @@ nlohmann::json planToJson(const PlanRecord& r) {
     regions.push_back({{"cells", region.cells}, {"first", {region.first.row, region.first.col}}, {"last", {region.last.row, region.last.col}}});
   }
   const double cell_m = 2.0 * geo.resolution;
+  // The metrics are over the reachable area; what was left out stands beside them.
+  nlohmann::json metrics = metricsToJson(r.metrics);
+  metrics["unreachable_cells"] = r.unreachable.size();
+  metrics["unreachable_m2"] = static_cast<double>(r.unreachable.size()) * cell_m * cell_m;
   nlohmann::json passage = nullptr;
   if (r.bound.passage != map::kNoCell) passage = {g.cell(r.bound.passage).row, g.cell(r.bound.passage).col};
   return {{"planner", r.planner},
@@ -49,7 +53,7 @@ nlohmann::json planToJson(const PlanRecord& r) {
             {"cols", g.cols()},
             {"resolution", geo.resolution},
             {"origin", {geo.origin_x, geo.origin_y, geo.origin_yaw}}}},
-          {"metrics", metricsToJson(r.metrics)},
+          {"metrics", metrics},
           {"bound", {{"cells", r.bound.cells}, {"ratio", r.bound.ratio()}, {"behind", r.bound.behind}, {"passage", passage}}},
           {"subareas", std::move(subareas)},
           {"routes", route::routesToJson(g, r.routes)},

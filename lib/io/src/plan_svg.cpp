@@ -157,25 +157,37 @@ void PlanPicture::drawScaleBar() {
        << "</text></g>\n";
 }
 
+// One rect per run of cells of one fill along a row (and one hatch per run of shared cells), so
+// that a 300 x 150 cell plan stays a file a browser opens at once.
 void PlanPicture::drawCells() {
-  for (map::CellId id = 0; id < g_.size(); ++id) {
-    const map::Cell c = g_.cell(id);
-    if (c.row < crop_.r0 || c.row >= crop_.r0 + crop_.rows || c.col < crop_.c0 || c.col >= crop_.c0 + crop_.cols) continue;
-    std::string fill;
-    if (std::binary_search(r_.unreachable.begin(), r_.unreachable.end(), id)) {
-      fill = "#f2c48d";  // free on the map, but no robot can reach it
-    } else if (g_.blocked(id)) {
-      fill = "#404040";
-    } else if (owner_[static_cast<std::size_t>(id)] >= 0) {
-      fill = robotColour(owner_[static_cast<std::size_t>(id)]);
-    } else {
-      fill = "white";
-    }
-    svg_ << "<rect x=\"" << c.col * cell_ << "\" y=\"" << c.row * cell_ << "\" width=\"" << cell_ << "\" height=\"" << cell_
+  const auto fillOf = [&](map::CellId id) -> std::string {
+    if (std::binary_search(r_.unreachable.begin(), r_.unreachable.end(), id)) return "#f2c48d";  // free, but no robot reaches it
+    if (g_.blocked(id)) return "#404040";
+    if (owner_[static_cast<std::size_t>(id)] >= 0) return robotColour(owner_[static_cast<std::size_t>(id)]);
+    return "white";
+  };
+  const auto rect = [&](int row, int col, int run, const std::string& fill) {
+    svg_ << "<rect x=\"" << col * cell_ << "\" y=\"" << row * cell_ << "\" width=\"" << run * cell_ << "\" height=\"" << cell_
          << "\" fill=\"" << fill << "\"/>";
-    if (holders_[static_cast<std::size_t>(id)] > 1) {
-      svg_ << "<rect x=\"" << c.col * cell_ << "\" y=\"" << c.row * cell_ << "\" width=\"" << cell_ << "\" height=\"" << cell_
-           << "\" fill=\"url(#overlap)\"/>";
+  };
+  for (int row = crop_.r0; row < crop_.r0 + crop_.rows; ++row) {
+    const int end = crop_.c0 + crop_.cols;
+    for (int col = crop_.c0; col < end;) {
+      const std::string fill = fillOf(g_.id({row, col}));
+      int run = 1;
+      while (col + run < end && fillOf(g_.id({row, col + run})) == fill) ++run;
+      rect(row, col, run, fill);
+      col += run;
+    }
+    for (int col = crop_.c0; col < end;) {
+      if (holders_[static_cast<std::size_t>(g_.id({row, col}))] <= 1) {
+        ++col;
+        continue;
+      }
+      int run = 1;
+      while (col + run < end && holders_[static_cast<std::size_t>(g_.id({row, col + run}))] > 1) ++run;
+      rect(row, col, run, "url(#overlap)");
+      col += run;
     }
     svg_ << '\n';
   }
@@ -187,7 +199,15 @@ void PlanPicture::drawRoutes() {
     if (wps.empty()) continue;
     svg_ << "<polygon fill=\"none\" stroke=\"#202020\" stroke-opacity=\"0.55\" stroke-width=\"" << std::max(0.6, mini_ / 6.0)
          << "\" stroke-linejoin=\"round\" points=\"";
-    for (const auto& w : wps) svg_ << (w.col + 0.5) * mini_ << ',' << (w.row + 0.5) * mini_ << ' ';
+    // Only where the route turns: the points in between lie on the lines drawn.
+    for (std::size_t i = 0; i < wps.size(); ++i) {
+      if (i > 0 && i + 1 < wps.size()) {
+        const auto& a = wps[i - 1];
+        const auto& b = wps[i + 1];
+        if (wps[i].row - a.row == b.row - wps[i].row && wps[i].col - a.col == b.col - wps[i].col) continue;
+      }
+      svg_ << (wps[i].col + 0.5) * mini_ << ',' << (wps[i].row + 0.5) * mini_ << ' ';
+    }
     svg_ << "\"/>\n";
   }
 }

@@ -248,6 +248,8 @@ TEST(Cli, FreeCellsNoStartReachesAreReportedAndLeftOut) {
   EXPECT_EQ(plan["metrics"]["full_coverage"], true);
   EXPECT_EQ(plan["metrics"]["coverable_cells"], 5);
   EXPECT_EQ(plan["unreachable"]["cells"], 9);
+  EXPECT_EQ(plan["metrics"]["unreachable_cells"], 9);
+  EXPECT_DOUBLE_EQ(plan["metrics"]["unreachable_m2"].get<double>(), plan["unreachable"]["m2"].get<double>());
   EXPECT_EQ(plan["unreachable"]["regions"][0]["cells"], 5);
   EXPECT_NE(slurp(svg).find("9 free cells unreachable (orange)"), std::string::npos);
   const Result strict = dodge({"plan", "--map", map, "--planner", "darp", "--strict"});

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
+#include <string>
 
 #include "dodge/io/plan_json.hpp"
 #include "dodge/io/plan_svg.hpp"
@@ -47,14 +49,28 @@ TEST(PlanJson, HoldsMetricsSubareasAndRoutes) {
   EXPECT_EQ(j["routes"][1]["waypoints"].size(), 12U);
 }
 
+// Cells the picture's rects cover (runs of a row are one rect), the hatches or the fills; the
+// first rect's height is a cell.
+int cellsDrawn(const std::string& svg, bool hatches) {
+  double area = 0.0, cell = 0.0;
+  for (std::size_t p = svg.find("<rect x="); p != std::string::npos; p = svg.find("<rect x=", p + 1)) {
+    const std::size_t end = svg.find("/>", p);
+    const std::string rect = svg.substr(p, end - p);
+    const auto number = [&](const std::string& key) { return std::stod(rect.substr(rect.find(key) + key.size())); };
+    if (cell == 0.0) cell = number("height=\"");
+    if ((rect.find("url(#overlap)") != std::string::npos) != hatches) continue;
+    area += number("width=\"") * number("height=\"");
+  }
+  return cell == 0.0 ? 0 : static_cast<int>(std::lround(area / (cell * cell)));
+}
+
 TEST(PlanSvg, DrawsEveryCellTheOverlapTheRoutesAndTheStarts) {
   const Fixture f;
   const std::string svg = planToSvg(f.record);
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0U);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
-  std::size_t rects = 0;
-  for (std::size_t p = svg.find("<rect x="); p != std::string::npos; p = svg.find("<rect x=", p + 1)) ++rects;
-  EXPECT_EQ(rects, 6U + 1U);  // six cells plus one hatch over the overlapping cell
+  EXPECT_EQ(cellsDrawn(svg, false), 6);  // every cell
+  EXPECT_EQ(cellsDrawn(svg, true), 1);   // one hatch over the overlapping cell
   EXPECT_NE(svg.find("fill=\"#404040\""), std::string::npos);  // the obstacle
   EXPECT_NE(svg.find("fill=\"url(#overlap)\""), std::string::npos);
   EXPECT_NE(svg.find(robotColour(0)), std::string::npos);
@@ -88,9 +104,7 @@ TEST(PlanSvg, CropsToTheKnownAreaAndHasAScaleBar) {
   record.metrics = plan::computeMetrics(grid, record.partition);
   record.unreachable = {far};
   const std::string svg = planToSvg(record);
-  std::size_t rects = 0;
-  for (std::size_t p = svg.find("<rect x="); p != std::string::npos; p = svg.find("<rect x=", p + 1)) ++rects;
-  EXPECT_EQ(rects, 36U);  // rows and columns 8 to 13
+  EXPECT_EQ(cellsDrawn(svg, false), 36);  // rows and columns 8 to 13
   EXPECT_NE(svg.find("fill=\"#f2c48d\""), std::string::npos);  // the unreachable cell
   EXPECT_NE(svg.find("1 free cells unreachable (orange)"), std::string::npos);
   EXPECT_NE(svg.find(" m</text>"), std::string::npos);  // the scale bar: 6 cells of 1 m, a 1 m bar
