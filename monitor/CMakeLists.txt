@@ -3,6 +3,7 @@
 add_library(dodge_monitor_core
   src/fleet_view.cpp
   src/report.cpp
+  src/verdict.cpp
   src/terminal_view.cpp
 )
 add_library(dodge::monitor_core ALIAS dodge_monitor_core)

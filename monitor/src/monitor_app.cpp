@@ -19,6 +19,7 @@
 #include "dodge/core/error.hpp"
 #include "dodge/monitor/fleet_view.hpp"
 #include "dodge/monitor/report.hpp"
+#include "dodge/monitor/verdict.hpp"
 #include "dodge/monitor/terminal_view.hpp"
 
 namespace dodge::monitor {
@@ -207,6 +208,7 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     display.last(view, now);
     writeReport(view, now, options.out_dir);
     log.line("monitor: " + end.why + "; " + statusLine(view, now));
+    log.line("monitor: verdict: " + verdictLine(verdictOf(view)));
     log.line("monitor: report written to " + (options.out_dir / "report.json").string() + " and report.svg");
     return end.code;
   };

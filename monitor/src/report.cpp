@@ -1,7 +1,9 @@
 #include "dodge/monitor/report.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <system_error>
 
 #include "dodge/core/error.hpp"
@@ -9,6 +11,7 @@
 #include "dodge/io/plan_svg.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/route/stc.hpp"
+#include "dodge/monitor/verdict.hpp"
 
 namespace dodge::monitor {
 namespace {
@@ -79,6 +82,19 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
   j["overlap"] = view.overlap();
   j["ratio"] = view.ratio();
   j["replicas_agree"] = view.replicasAgree();
+  const Verdict verdict = verdictOf(view);
+  nlohmann::json deaths = nlohmann::json::array();
+  for (const Death& d : verdict.deaths) deaths.push_back({{"id", d.id}, {"at_s", d.at_s}, {"replanned_by", d.replanned_by}});
+  j["verdict"] = {{"state", verdict.state == Verdict::State::complete     ? "complete"
+                            : verdict.state == Verdict::State::incomplete ? "incomplete"
+                                                                          : "running"},
+                  {"words", verdict.words},
+                  {"line", verdictLine(verdict)},
+                  {"coverage_fraction", verdict.coverage_fraction},
+                  {"planned_ratio", verdict.planned_ratio},
+                  {"final_ratio", verdict.final_ratio},
+                  {"overlap", verdict.overlap},
+                  {"deaths", deaths}};
   j["rejected"] = rejectedJson(view);
   j["rejected_total"] = view.rejectedTotal();
   j["restarts"] = view.restarts();
@@ -96,20 +112,56 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
 
 std::string reportSvg(const FleetView& view) {
   const config::Mission& mission = view.mission();
+  const map::CellGrid& grid = mission.grid;
+  const Verdict verdict = verdictOf(view);
   io::PlanRecord record;
-  char title[96];
-  // Rounded down as in the terminal view, so 100.0% means complete.
-  std::snprintf(title, sizeof title, "monitor, %.1f%% driven", std::floor(1000.0 * view.coverageFraction()) / 10.0);
-  record.planner = title;
+  record.planner = "monitor";
+  record.title = verdictLine(verdict);
   record.map_source = mission.source;
-  record.grid = &mission.grid;
+  record.grid = &grid;
+  record.partition = verdict.final_assignment;
   for (const auto& r : view.robots()) {
     record.robot_ids.push_back(r.id);
-    record.starts.push_back(mission.grid.id(r.start));
-    record.partition.subareas.push_back({std::vector<map::CellId>(r.plan.subarea_cells.begin(), r.plan.subarea_cells.end())});
+    record.starts.push_back(grid.id(r.start));
     if (r.covered > 0) record.routes.push_back({r.id, drivenRoute(r)});
   }
-  record.metrics = plan::computeMetrics(mission.grid, record.partition);
+  // Cells re-planned away from a dead robot: in its plan but not covered by it.
+  std::set<map::CellId> outlined;
+  for (std::size_t k = 0; k < view.robots().size(); ++k) {
+    const RobotView& r = view.robots()[k];
+    if (!r.dead) continue;
+    const auto& driven = verdict.final_assignment.subareas[k].cells;
+    for (const auto c : r.plan.subarea_cells) {
+      if (!std::binary_search(driven.begin(), driven.end(), static_cast<map::CellId>(c))) outlined.insert(static_cast<map::CellId>(c));
+    }
+  }
+  record.outlined.assign(outlined.begin(), outlined.end());
+  // Cells with a mini-cell nobody drove, once the fleet has stopped driving.
+  if (verdict.state == Verdict::State::incomplete) {
+    for (map::CellId id = 0; id < grid.size(); ++id) {
+      if (!grid.isFree(id)) continue;
+      const map::Cell c = grid.cell(id);
+      bool all = true;
+      for (int dr = 0; dr < 2; ++dr) {
+        for (int dc = 0; dc < 2; ++dc) all = all && view.driveCount({2 * c.row + dr, 2 * c.col + dc}) > 0;
+      }
+      if (!all) record.alarm.push_back(id);
+    }
+  }
+  for (std::size_t k = 0; k < view.robots().size(); ++k) {
+    const RobotView& r = view.robots()[k];
+    std::string label = "robot " + std::to_string(r.id);
+    for (const Death& d : verdict.deaths) {
+      if (d.id != r.id) continue;
+      char at[32];
+      std::snprintf(at, sizeof at, "%.1f", d.at_s);
+      label += ": dead at " + std::string(at) + " s, drove " + std::to_string(verdict.final_assignment.subareas[k].cells.size()) + " cells";
+    }
+    record.legend.push_back({io::robotColour(static_cast<int>(k)), label});
+  }
+  if (!record.outlined.empty()) record.legend.push_back({"white", "dashed: re-planned from a dead robot"});
+  if (!record.alarm.empty()) record.legend.push_back({"#e31a1c", "not driven"});
+  record.metrics = plan::computeMetrics(grid, record.partition);
   return io::planToSvg(record);
 }
 

@@ -344,6 +344,36 @@ testing::AssertionResult waitAlongRoute(ChildProcess& agent, double fraction, do
 }
 
 struct Drill {
+  // The picture says what report.json says: its title is the verdict's line (words and figures),
+  // the verdict is "complete despite" the deaths of `gone`, names each, and a picture whose
+  // verdict has no overlap draws none.
+  void expectOneVerdict(const nlohmann::json& report, const std::vector<std::size_t>& gone) {
+    const nlohmann::json& verdict = report["verdict"];
+    std::ifstream in(fleet.out() / "report.svg");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string svg = text.str();
+    const std::string title_tag = "<text x=\"4\" y=\"19\" font-size=\"15\">";
+    const auto at = svg.find(title_tag);
+    ASSERT_NE(at, std::string::npos) << svg.substr(0, 400);
+    const auto from = at + title_tag.size();
+    const std::string title = svg.substr(from, svg.find("</text>", from) - from);
+    EXPECT_EQ(title, verdict["line"].get<std::string>());
+    EXPECT_EQ(verdict["state"], "complete");
+    EXPECT_EQ(verdict["coverage_fraction"], report["coverage_fraction"]);
+    EXPECT_DOUBLE_EQ(verdict["planned_ratio"].get<double>(), report["ratio"].get<double>());
+    const std::string words = verdict["words"];
+    EXPECT_EQ(words.rfind("complete despite " + std::to_string(gone.size()) + (gone.size() == 1 ? " death" : " deaths"), 0), 0U)
+        << words;
+    ASSERT_EQ(verdict["deaths"].size(), gone.size());
+    for (const std::size_t k : gone) {
+      EXPECT_NE(words.find("robot " + report["robots"][k]["id"].dump() + " at "), std::string::npos) << words;
+    }
+    if (verdict["overlap"] == 0) {
+      EXPECT_EQ(svg.find("url(#overlap)\"/>"), std::string::npos) << "the picture hatches overlap";
+    }
+  }
+
   Fleet fleet;
   ChildProcess* monitor = nullptr;
   std::vector<ChildProcess*> agents;
@@ -379,6 +409,7 @@ struct Drill {
       EXPECT_LE(r["detection_s"].get<double>(), bound) << "robot index " << k;
       std::cout << "[ measured ] robot " << r["id"] << " declared dead " << r["detection_s"] << " s after its last heartbeat\n";
     }
+    expectOneVerdict(report, gone);
     for (const auto& replan : report["replans"]) {
       EXPECT_FALSE(replan["replan_s"].is_null()) << replan.dump();
       std::cout << "[ measured ] epoch " << replan["epoch"] << " (" << replan["kind"].get<std::string>() << ", "

@@ -44,6 +44,7 @@ class PlanPicture {
   void drawStarts();
 
   void drawScaleBar();
+  void drawLegend();
 
   // The cells shown: the free and unreachable ones with a margin of 2 cells, so that a building
   // on a mostly unknown map fills the picture.
@@ -59,7 +60,7 @@ class PlanPicture {
   const double mini_;
   const double cell_;
   const double header_ = 28.0;
-  const double footer_ = 26.0;
+  const double footer_;
   const double width_;
   const double height_;
   std::vector<int> holders_;  // subareas holding each cell
@@ -91,6 +92,7 @@ PlanPicture::PlanPicture(const PlanRecord& r)
       crop_(cropOf(r)),
       mini_(std::clamp(500.0 / std::max(1, std::max(crop_.rows, crop_.cols)), 2.0, 16.0)),
       cell_(2.0 * mini_),
+      footer_(26.0 + 18.0 * static_cast<double>((r.legend.size() + 2) / 3)),
       width_(std::max(crop_.cols * cell_, 240.0)),
       height_(crop_.rows * cell_ + header_ + footer_),
       holders_(static_cast<std::size_t>(g_.size()), 0),
@@ -113,6 +115,7 @@ std::string PlanPicture::draw() {
   svg_ << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   drawHeading();
   drawScaleBar();
+  drawLegend();
   svg_ << "<g transform=\"translate(" << -crop_.c0 * cell_ << "," << header_ - crop_.r0 * cell_
        << ")\">\n<g shape-rendering=\"crispEdges\">\n";
   drawCells();
@@ -124,6 +127,10 @@ std::string PlanPicture::draw() {
 }
 
 void PlanPicture::drawHeading() {
+  if (!r_.title.empty()) {
+    svg_ << "<text x=\"4\" y=\"19\" font-size=\"15\">" << escapeXml(r_.title) << "</text>\n";
+    return;
+  }
   const auto& m = r_.metrics;
   char title[256];
   std::snprintf(title, sizeof title, "%s: %d robots, ratio %.3f, overlap %.2f%%, %s", r_.planner.c_str(), m.robots,
@@ -138,6 +145,18 @@ void PlanPicture::drawHeading() {
   svg_ << "<text x=\"4\" y=\"19\" font-size=\"15\">" << escapeXml(heading) << "</text>\n";
 }
 
+// Three entries to a row under the scale bar: a swatch of the fill and its label.
+void PlanPicture::drawLegend() {
+  const double column = width_ / 3.0;
+  for (std::size_t k = 0; k < r_.legend.size(); ++k) {
+    const double x = 8.0 + column * static_cast<double>(k % 3);
+    const double y = height_ - footer_ + 30.0 + 18.0 * static_cast<double>(k / 3);
+    svg_ << "<rect x=\"" << x << "\" y=\"" << y - 10.0 << "\" width=\"12\" height=\"12\" fill=\"" << r_.legend[k].first
+         << "\" stroke=\"#202020\" stroke-width=\"0.5\"/><text x=\"" << x + 16.0 << "\" y=\"" << y << "\" font-size=\"11\">"
+         << escapeXml(r_.legend[k].second) << "</text>\n";
+  }
+}
+
 // A bar of a round length near a quarter of the picture's width, in metres of the map.
 void PlanPicture::drawScaleBar() {
   const double cell_m = 2.0 * g_.geometry().resolution;
@@ -149,7 +168,7 @@ void PlanPicture::drawScaleBar() {
     }
   }
   const double px = bar_m / cell_m * cell_;
-  const double y = height_ - footer_ / 2.0;
+  const double y = height_ - footer_ + 13.0;
   char label[64];
   std::snprintf(label, sizeof label, "%g m", bar_m);
   svg_ << "<g><line x1=\"8\" y1=\"" << y << "\" x2=\"" << 8.0 + px << "\" y2=\"" << y
@@ -161,6 +180,7 @@ void PlanPicture::drawScaleBar() {
 // that a 300 x 150 cell plan stays a file a browser opens at once.
 void PlanPicture::drawCells() {
   const auto fillOf = [&](map::CellId id) -> std::string {
+    if (std::binary_search(r_.alarm.begin(), r_.alarm.end(), id)) return "#e31a1c";  // nobody drove it
     if (std::binary_search(r_.unreachable.begin(), r_.unreachable.end(), id)) return "#f2c48d";  // free, but no robot reaches it
     if (g_.blocked(id)) return "#404040";
     if (owner_[static_cast<std::size_t>(id)] >= 0) return robotColour(owner_[static_cast<std::size_t>(id)]);
@@ -188,6 +208,12 @@ void PlanPicture::drawCells() {
       while (col + run < end && holders_[static_cast<std::size_t>(g_.id({row, col + run}))] > 1) ++run;
       rect(row, col, run, "url(#overlap)");
       col += run;
+    }
+    for (const map::CellId id : r_.outlined) {
+      const map::Cell c = g_.cell(id);
+      if (c.row != row || c.col < crop_.c0 || c.col >= end) continue;
+      svg_ << "<rect x=\"" << c.col * cell_ + 0.5 << "\" y=\"" << c.row * cell_ + 0.5 << "\" width=\"" << cell_ - 1.0
+           << "\" height=\"" << cell_ - 1.0 << "\" fill=\"none\" stroke=\"#202020\" stroke-width=\"1\" stroke-dasharray=\"2,2\"/>";
     }
     svg_ << '\n';
   }

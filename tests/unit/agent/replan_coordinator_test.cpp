@@ -15,6 +15,7 @@
 
 #include "dodge/agent/replan.hpp"
 #include "dodge/config/mission.hpp"
+#include "temp_dir.hpp"
 
 namespace dodge::agent {
 namespace {
@@ -22,9 +23,11 @@ namespace {
 using namespace std::chrono_literals;
 
 config::Mission quadrantMission(const std::string& participants = "all") {
-  const auto dir = std::filesystem::temp_directory_path() / "dodge-replan-coordinator-test";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "open4.txt") << "....\n....\n....\n....\n";
+  // A folder of this process's own: ctest runs the tests of this file in parallel processes,
+  // and one writing the map while another reads it made a reader see an empty map.
+  static const testing_support::TempDir folder;
+  const std::filesystem::path dir = folder.path();
+  if (!std::filesystem::exists(dir / "open4.txt")) folder.write("open4.txt", "....\n....\n....\n....\n");
   const std::string yaml =
       "map: {file: open4.txt}\n"
       "robots:\n"

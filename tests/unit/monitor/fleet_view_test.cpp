@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include "dodge/config/mission.hpp"
 #include "dodge/map/terrain.hpp"
 #include "dodge/monitor/report.hpp"
+#include "dodge/monitor/verdict.hpp"
 #include "dodge/monitor/terminal_view.hpp"
 #include "dodge/plan/metrics.hpp"
 #include "dodge/plan/planner.hpp"
@@ -73,6 +75,19 @@ struct Fleet {
   }
   void sendPlans() {
     for (const auto& p : plans) view.onPlan(p, now);
+  }
+  // Epoch 1's commit: robot 2 dead after driving `driven` mini-cells, robots 0 and 1 re-plan.
+  agent::ReplanCommit robotTwoDied(std::uint32_t driven) const {
+    agent::ReplanCommit commit;
+    commit.mission_hash = hash;
+    commit.epoch = 1;
+    commit.coordinator_id = 0;
+    commit.dead_ids = {2};
+    commit.participant_ids = {0, 1};
+    commit.execution = true;
+    commit.cuts = {1, 1};
+    commit.dead_progress = {driven};
+    return commit;
   }
   void beatAll(std::uint64_t sequence) {
     for (std::uint32_t id = 0; id < kRobots; ++id) view.onHeartbeat(beat(id, sequence), now);
@@ -687,15 +702,7 @@ TEST(FleetView, ACommitDeclaresRobotsDeadAndTheReplanIsTimed) {
   Fleet f;
   f.sendPlans();
   f.beatAll(0);
-  agent::ReplanCommit commit;
-  commit.mission_hash = f.hash;
-  commit.epoch = 1;
-  commit.coordinator_id = 0;
-  commit.dead_ids = {2};
-  commit.participant_ids = {0, 1};
-  commit.execution = true;
-  commit.cuts = {1, 1};
-  commit.dead_progress = {0};
+  const agent::ReplanCommit commit = f.robotTwoDied(0);
   const auto declared = f.now + milliseconds(1200);
   f.view.onCommit(commit, declared);
   const RobotView& r2 = f.view.robots()[2];
@@ -721,6 +728,71 @@ TEST(FleetView, ACommitDeclaresRobotsDeadAndTheReplanIsTimed) {
   EXPECT_EQ(j["robots"][2]["came_back"], true);
   EXPECT_EQ(j["replans"][0]["kind"], "execution");
   EXPECT_EQ(j["replans"][0]["dead"], nlohmann::json::array({2}));
+}
+
+// Robot 2 drives 8 mini-cells and dies; robots 0 and 1 re-plan, robot 0 taking all of robot 2's
+// cells. Every output reads one verdict: the picture's title is its line, report.json carries it,
+// and the picture draws robot 2 with only the cells it covered, not as overlap under robot 0.
+TEST(Verdict, ADeathAndItsReplanGiveOneVerdictInEveryOutput) {
+  Fleet f;
+  f.sendPlans();
+  f.beatAll(0);
+  f.view.onProgress(progressAt(f.plans[2], 8), f.now + milliseconds(500));
+  const agent::ReplanCommit commit = f.robotTwoDied(8);
+  const auto declared = f.now + milliseconds(1200);
+  f.view.onCommit(commit, declared);
+  std::vector<map::CellId> taken = f.partition.subareas[0].cells;
+  taken.insert(taken.end(), f.partition.subareas[2].cells.begin(), f.partition.subareas[2].cells.end());
+  std::sort(taken.begin(), taken.end());
+  const agent::Plan replanned = f.makePlan(0, taken, 1);
+  f.view.onPlan(replanned, declared + milliseconds(100));
+  f.view.onPlan(f.makePlan(1, f.partition.subareas[1].cells, 1), declared + milliseconds(100));
+  EXPECT_EQ(verdictOf(f.view).state, Verdict::State::running);
+  EXPECT_EQ(verdictOf(f.view).words.rfind("running: ", 0), 0U);
+  const auto end = declared + milliseconds(2000);
+  f.view.onProgress(progressAt(replanned, static_cast<std::uint32_t>(replanned.route.size())), end);
+  const agent::Plan one = f.makePlan(1, f.partition.subareas[1].cells, 1);
+  f.view.onProgress(progressAt(one, static_cast<std::uint32_t>(one.route.size())), end);
+  f.view.onProgress(progressAt(f.plans[3], static_cast<std::uint32_t>(f.plans[3].route.size())), end);
+  ASSERT_TRUE(f.view.complete());
+
+  const Verdict v = verdictOf(f.view);
+  EXPECT_EQ(v.state, Verdict::State::complete);
+  EXPECT_EQ(v.words, "complete despite 1 death: robot 2 at 1.2 s, re-planned by 0 and 1");
+  EXPECT_DOUBLE_EQ(v.planned_ratio, f.view.ratio());
+  EXPECT_DOUBLE_EQ(v.final_ratio, static_cast<double>(replanned.route.size()) / (f.view.coverableMiniCells() / 4.0));
+  // Robot 2 keeps the cells whose four mini-cells it drove; robot 0 drove them again.
+  std::map<map::CellId, int> minis;
+  for (int k = 0; k < 8; ++k) ++minis[f.mission.grid.id({f.plans[2].route[k].row / 2, f.plans[2].route[k].col / 2})];
+  std::vector<map::CellId> covered;
+  for (const auto& [cell, n] : minis) {
+    if (n == 4) covered.push_back(cell);
+  }
+  EXPECT_EQ(v.final_assignment.subareas[2].cells, covered);
+  EXPECT_EQ(v.overlap, static_cast<int>(covered.size()));
+
+  const std::string svg = reportSvg(f.view);
+  EXPECT_NE(svg.find(">" + verdictLine(v) + "</text>"), std::string::npos) << svg.substr(0, 600);
+  EXPECT_NE(svg.find("robot 2: dead at 1.2 s, drove " + std::to_string(covered.size()) + " cells"), std::string::npos);
+  EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);  // robot 2's cells re-planned away
+  const nlohmann::json j = reportJson(f.view, end);
+  EXPECT_EQ(j["verdict"]["line"], verdictLine(v));
+  EXPECT_EQ(j["verdict"]["deaths"][0]["replanned_by"], nlohmann::json::array({0, 1}));
+}
+
+// Every robot done or dead and mini-cells left: the verdict says how many, the picture marks them.
+TEST(Verdict, AFleetThatStoppedShortIsIncompleteAndThePictureShowsWhere) {
+  Fleet f;
+  f.sendPlans();
+  for (std::uint32_t id = 0; id < kRobots; ++id) f.view.onHeartbeat(f.beat(id, 0, hs::kDone), f.now);
+  f.view.onProgress(progressAt(f.plans[0], 4), f.now);
+  const Verdict v = verdictOf(f.view);
+  EXPECT_EQ(v.state, Verdict::State::incomplete);
+  EXPECT_EQ(v.words, "incomplete: " + std::to_string(f.view.coverableMiniCells() - 4) + " of " +
+                         std::to_string(f.view.coverableMiniCells()) + " mini-cells not driven");
+  const std::string svg = reportSvg(f.view);
+  EXPECT_NE(svg.find("#e31a1c"), std::string::npos);
+  EXPECT_NE(svg.find("not driven"), std::string::npos);
 }
 
 }  // namespace

@@ -7,8 +7,9 @@
 // heard, alive, state, state_name, incarnation, restarts, seconds_since_heard (null if never
 // heard), has_plan, epoch, subarea_cells, route_length, mini_cells_covered, current [row, col]
 // (null before any progress), replica_digest}], coverable_mini_cells, covered_mini_cells,
-// coverage_fraction, complete, all_finished, overlap, ratio, replicas_agree,
-// rejected {unknown_robot: n, ...}, rejected_total, restarts.
+// coverage_fraction, complete, all_finished, overlap, ratio, replicas_agree, verdict {state,
+// words, line, coverage_fraction, planned_ratio, final_ratio, overlap, deaths [{id, at_s,
+// replanned_by}]} (verdict.hpp), rejected {unknown_robot: n, ...}, rejected_total, restarts.
 
 #include <filesystem>
 #include <string>
@@ -21,8 +22,10 @@ namespace dodge::monitor {
 
 nlohmann::json reportJson(const FleetView& view, Clock::time_point now);
 
-// io::planToSvg of the current plans; each robot's route is its driven prefix. A robot without
-// a plan has an empty subarea and no route.
+// io::planToSvg of the verdict's final assignment, titled with its line: each robot's route is
+// its driven prefix, cells re-planned away from a dead robot are outlined, cells nobody drove
+// (once the fleet has stopped) are red, and a legend names the robots. A robot without a plan
+// has an empty subarea and no route.
 std::string reportSvg(const FleetView& view);
 
 // Writes dir/report.json and dir/report.svg, creating `dir` if needed; throws dodge::InputError

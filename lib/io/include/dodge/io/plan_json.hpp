@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -36,6 +37,13 @@ struct PlanRecord {
   std::vector<map::CellId> unreachable;            // free cells of the map left out, ascending
   std::vector<map::FreeRegion> unreachable_regions;  // their regions, largest first
   plan::BottleneckBound bound;  // the best any connected split without shared cells can do here
+  // For pictures of what happened rather than what was planned (the monitor's report): the title
+  // in place of the planner's figures, cells nobody drove (drawn in red), cells handed over in a
+  // re-plan (a dashed outline), and legend entries (fill colour, label) under the map.
+  std::string title;
+  std::vector<map::CellId> alarm;
+  std::vector<map::CellId> outlined;
+  std::vector<std::pair<std::string, std::string>> legend;
 };
 
 nlohmann::json metricsToJson(const plan::Metrics& metrics);

@@ -1,0 +1,109 @@
+#include "dodge/monitor/verdict.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "dodge/plan/metrics.hpp"
+
+namespace dodge::monitor {
+namespace {
+
+std::string idWords(const std::vector<int>& ids) {
+  std::string s;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    s += k == 0 ? "" : (k + 1 == ids.size() ? " and " : ", ");
+    s += std::to_string(ids[k]);
+  }
+  return s;
+}
+
+std::string format(const char* f, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, f, v);
+  return text;
+}
+
+}  // namespace
+
+Verdict verdictOf(const FleetView& view) {
+  Verdict v;
+  const config::Mission& mission = view.mission();
+  const map::CellGrid& grid = mission.grid;
+  v.covered_mini_cells = view.coveredMiniCells();
+  v.coverable_mini_cells = view.coverableMiniCells();
+  v.coverage_fraction = view.coverageFraction();
+  v.planned_ratio = view.ratio();
+
+  bool all_planned = true;
+  std::size_t longest = 0;
+  for (const RobotView& r : view.robots()) {
+    all_planned = all_planned && r.has_plan;
+    plan::Subarea subarea;
+    if (r.dead) {
+      // Only what it covered: the cells whose four mini-cells it drove (a cell it drove in part
+      // is re-planned whole to another robot).
+      std::map<map::CellId, int> driven;
+      for (std::uint32_t k = 0; k < r.covered && k < r.plan.route.size(); ++k) {
+        ++driven[grid.id({r.plan.route[k].row / 2, r.plan.route[k].col / 2})];
+      }
+      for (const auto& [cell, minis] : driven) {
+        if (minis >= 4) subarea.cells.push_back(cell);
+      }
+      longest = std::max<std::size_t>(longest, r.covered);
+    } else {
+      subarea.cells.assign(r.plan.subarea_cells.begin(), r.plan.subarea_cells.end());
+      longest = std::max(longest, r.plan.route.size());
+    }
+    v.final_assignment.subareas.push_back(std::move(subarea));
+  }
+  v.overlap = plan::computeMetrics(grid, v.final_assignment).overlap_cells;
+  const double ideal = view.robots().empty() ? 0.0 : static_cast<double>(v.coverable_mini_cells) / static_cast<double>(view.robots().size());
+  v.final_ratio = all_planned && ideal > 0.0 ? static_cast<double>(longest) / ideal : 0.0;
+
+  const auto first = view.firstAccepted();
+  for (const RobotView& r : view.robots()) {
+    if (!r.dead) continue;
+    Death d;
+    d.id = r.id;
+    d.at_s = first ? std::chrono::duration<double>(r.declared - *first).count() : 0.0;
+    for (const ReplanView& replan : view.replans()) {
+      if (std::find(replan.commit.dead_ids.begin(), replan.commit.dead_ids.end(), static_cast<std::uint32_t>(r.id)) ==
+          replan.commit.dead_ids.end())
+        continue;
+      for (const auto p : replan.commit.participant_ids) d.replanned_by.push_back(static_cast<int>(p));
+      break;
+    }
+    v.deaths.push_back(std::move(d));
+  }
+
+  bool settled = view.allFinished();
+  if (view.complete()) {
+    v.state = Verdict::State::complete;
+    v.words = "complete";
+    if (!v.deaths.empty()) {
+      v.words += " despite " + std::to_string(v.deaths.size()) + (v.deaths.size() == 1 ? " death: " : " deaths: ");
+      for (std::size_t k = 0; k < v.deaths.size(); ++k) {
+        const Death& d = v.deaths[k];
+        v.words += (k == 0 ? "" : "; ") + ("robot " + std::to_string(d.id) + " at " + format("%.1f", d.at_s) + " s");
+        v.words += d.replanned_by.empty() ? ", its cells not re-planned" : ", re-planned by " + idWords(d.replanned_by);
+      }
+    }
+  } else if (settled) {
+    v.state = Verdict::State::incomplete;
+    v.words = "incomplete: " + std::to_string(v.coverable_mini_cells - v.covered_mini_cells) + " of " +
+              std::to_string(v.coverable_mini_cells) + " mini-cells not driven";
+  } else {
+    // Rounded down, so that 100.0% means complete.
+    v.words = "running: " + format("%.1f", std::floor(1000.0 * v.coverage_fraction) / 10.0) + "% driven";
+  }
+  return v;
+}
+
+std::string verdictLine(const Verdict& v) {
+  return v.words + ", planned ratio " + format("%.3f", v.planned_ratio) + ", final ratio " + format("%.3f", v.final_ratio) +
+         ", overlap " + std::to_string(v.overlap) + " cells";
+}
+
+}  // namespace dodge::monitor
