@@ -28,6 +28,18 @@ std::string jsonKey(MonitorRejection reason) {
   return key;
 }
 
+std::string_view toString(TimelineEvent::Kind kind) {
+  switch (kind) {
+    case TimelineEvent::Kind::heard: return "heard";
+    case TimelineEvent::Kind::planned: return "planned";
+    case TimelineEvent::Kind::declared_dead: return "declared dead";
+    case TimelineEvent::Kind::replan_committed: return "re-plan committed";
+    case TimelineEvent::Kind::new_route: return "new route";
+    case TimelineEvent::Kind::finished: return "finished";
+  }
+  return "event";
+}
+
 std::string_view stateName(std::uint8_t state) {
   switch (state) {
     case hs::kJoining: return "joining";
@@ -97,6 +109,7 @@ FleetView::FleetView(const config::Mission& mission, std::uint64_t mission_hash)
     view.start = r.cell;
     robots_.push_back(view);
   }
+  last_sample_.assign(robots_.size(), Clock::time_point{});
 }
 
 int FleetView::restarts() const {
@@ -149,6 +162,7 @@ void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point n
     robot.came_back = true;
     if (log_) log_("monitor: robot " + std::to_string(robot.id) + " was declared dead and is heard again: it takes no cells");
   }
+  if (!robot.heard) events_.push_back({now, robot.id, TimelineEvent::Kind::heard, message.epoch});
   robot.heard = true;
   robot.incarnation = message.incarnation;
   robot.sequence_number = message.sequence_number;
@@ -193,6 +207,9 @@ void FleetView::onPlan(const agent::Plan& message, Clock::time_point now) {
     return;
   }
   // What the robot drove on its earlier route stays covered: drive counts only grow.
+  if (robot.has_plan) robot.driven_before += robot.covered;
+  events_.push_back({now, robot.id, message.epoch == 0 ? TimelineEvent::Kind::planned : TimelineEvent::Kind::new_route,
+                     message.epoch});
   robot.has_plan = true;
   robot.plan = message;
   robot.covered = 0;
@@ -245,6 +262,13 @@ void FleetView::onProgress(const agent::Progress& message, Clock::time_point now
   drive(robot, robot.covered, message.mini_cells_covered, +1);
   robot.covered = message.mini_cells_covered;
   robot.current = message.current;
+  const bool finished = robot.covered == robot.plan.route.size();
+  if (finished) events_.push_back({now, robot.id, TimelineEvent::Kind::finished, robot.plan.epoch});
+  auto& last = last_sample_[static_cast<std::size_t>(index)];
+  if (finished || samples_.empty() || now - last >= std::chrono::milliseconds(100)) {
+    samples_.push_back({now, static_cast<std::size_t>(index), robot.driven_before + robot.covered});
+    last = now;
+  }
   accepted(now);
 }
 
@@ -351,11 +375,13 @@ void FleetView::onCommit(const agent::ReplanCommit& message, Clock::time_point n
     dead.push_back(k);
   }
   replans_.push_back({message, now, std::nullopt});
+  events_.push_back({now, static_cast<int>(message.coordinator_id), TimelineEvent::Kind::replan_committed, message.epoch});
   for (const int k : dead) {
     RobotView& r = robots_[static_cast<std::size_t>(k)];
     if (r.dead) continue;
     r.dead = true;
     r.declared = now;
+    events_.push_back({now, r.id, TimelineEvent::Kind::declared_dead, message.epoch});
     r.detection_s = r.heard ? std::chrono::duration<double>(now - r.last_heard).count() : 0.0;
     if (log_) {
       log_("monitor: robot " + std::to_string(r.id) + " declared dead (epoch " + std::to_string(message.epoch) + ", " +

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <sstream>
 #include <system_error>
 
 #include "dodge/core/error.hpp"
@@ -95,6 +96,17 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
                   {"final_ratio", verdict.final_ratio},
                   {"overlap", verdict.overlap},
                   {"deaths", deaths}};
+  const auto origin = view.firstAccepted().value_or(now);
+  const auto since = [&](Clock::time_point t) { return std::chrono::duration<double>(t - origin).count(); };
+  nlohmann::json events = nlohmann::json::array();
+  for (const TimelineEvent& e : view.events()) {
+    events.push_back({{"t_s", since(e.at)}, {"robot", e.robot}, {"event", std::string(toString(e.kind))}, {"epoch", e.epoch}});
+  }
+  nlohmann::json driven = nlohmann::json::object();
+  for (const DriveSample& d : view.driveSamples()) {
+    driven[std::to_string(view.robots()[d.robot_index].id)].push_back({since(d.at), d.driven});
+  }
+  j["timeline"] = {{"events", events}, {"driven", driven}};
   j["rejected"] = rejectedJson(view);
   j["rejected_total"] = view.rejectedTotal();
   j["restarts"] = view.restarts();
@@ -165,12 +177,81 @@ std::string reportSvg(const FleetView& view) {
   return io::planToSvg(record);
 }
 
+std::string timelineSvg(const FleetView& view, Clock::time_point now) {
+  const auto origin = view.firstAccepted().value_or(now);
+  const auto since = [&](Clock::time_point t) { return std::chrono::duration<double>(t - origin).count(); };
+  const std::size_t robots = view.robots().size();
+  double end_s = std::max(1.0, since(now));
+  std::uint32_t most = 1;
+  for (const DriveSample& d : view.driveSamples()) most = std::max(most, d.driven);
+  constexpr double kLeft = 70.0, kWidth = 820.0, kRow = 16.0, kTop = 34.0, kPlot = 220.0;
+  const double events_h = kRow * static_cast<double>(robots);
+  const double plot_top = kTop + events_h + 40.0;
+  const double height = plot_top + kPlot + 40.0;
+  const auto x = [&](double t) { return kLeft + kWidth * t / end_s; };
+  std::ostringstream svg;
+  svg.setf(std::ios::fixed);
+  svg.precision(1);
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kLeft + kWidth + 20.0 << "\" height=\"" << height
+      << "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg << "<text x=\"4\" y=\"18\" font-size=\"14\">timeline: " << verdictOf(view).words << "</text>\n";
+  // Time axis, ticks at round seconds.
+  const double step = end_s <= 10 ? 1.0 : end_s <= 60 ? 5.0 : end_s <= 300 ? 30.0 : 60.0;
+  for (double t = 0.0; t <= end_s + 1e-9; t += step) {
+    svg << "<line x1=\"" << x(t) << "\" y1=\"" << kTop - 6.0 << "\" x2=\"" << x(t) << "\" y2=\"" << plot_top + kPlot
+        << "\" stroke=\"#e0e0e0\"/><text x=\"" << x(t) << "\" y=\"" << plot_top + kPlot + 16.0 << "\" text-anchor=\"middle\">"
+        << t << " s</text>\n";
+  }
+  // One row of events per robot; a committed re-plan is a line across every row.
+  for (std::size_t k = 0; k < robots; ++k) {
+    const double y = kTop + kRow * (static_cast<double>(k) + 0.5);
+    svg << "<text x=\"4\" y=\"" << y + 4.0 << "\">robot " << view.robots()[k].id << "</text><line x1=\"" << kLeft << "\" y1=\"" << y
+        << "\" x2=\"" << kLeft + kWidth << "\" y2=\"" << y << "\" stroke=\"" << io::robotColour(static_cast<int>(k)) << "\" stroke-width=\"3\"/>\n";
+  }
+  for (const TimelineEvent& e : view.events()) {
+    const double ex = x(since(e.at));
+    if (e.kind == TimelineEvent::Kind::replan_committed) {
+      svg << "<line x1=\"" << ex << "\" y1=\"" << kTop << "\" x2=\"" << ex << "\" y2=\"" << kTop + events_h
+          << "\" stroke=\"#ff7f00\" stroke-width=\"2\"><title>re-plan epoch " << e.epoch << " committed by robot " << e.robot
+          << "</title></line>\n";
+      continue;
+    }
+    const int k = config::robotIndex(view.mission(), e.robot);
+    if (k < 0) continue;
+    const double y = kTop + kRow * (static_cast<double>(k) + 0.5);
+    const char* colour = e.kind == TimelineEvent::Kind::declared_dead ? "#e31a1c"
+                         : e.kind == TimelineEvent::Kind::finished    ? "#000000"
+                         : e.kind == TimelineEvent::Kind::heard       ? "#909090"
+                                                                      : "#1f78b4";
+    svg << "<circle cx=\"" << ex << "\" cy=\"" << y << "\" r=\"4\" fill=\"" << colour << "\"><title>robot " << e.robot << " "
+        << toString(e.kind) << " (epoch " << e.epoch << ")</title></circle>\n";
+  }
+  svg << "<text x=\"" << kLeft << "\" y=\"" << kTop + events_h + 16.0
+      << "\">grey: heard, blue: planned or new route, red: declared dead, black: route finished, orange line: re-plan committed</text>\n";
+  // Mini-cells driven over time, all of each robot's routes together.
+  svg << "<text x=\"4\" y=\"" << plot_top - 6.0 << "\">mini-cells driven (up to " << most << ")</text>\n";
+  svg << "<rect x=\"" << kLeft << "\" y=\"" << plot_top << "\" width=\"" << kWidth << "\" height=\"" << kPlot
+      << "\" fill=\"none\" stroke=\"#808080\"/>\n";
+  for (std::size_t k = 0; k < robots; ++k) {
+    svg << "<polyline fill=\"none\" stroke=\"" << io::robotColour(static_cast<int>(k)) << "\" stroke-width=\"2\" points=\"" << kLeft << ','
+        << plot_top + kPlot << ' ';
+    for (const DriveSample& d : view.driveSamples()) {
+      if (d.robot_index != k) continue;
+      svg << x(since(d.at)) << ',' << plot_top + kPlot * (1.0 - static_cast<double>(d.driven) / most) << ' ';
+    }
+    svg << "\"/>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
 void writeReport(const FleetView& view, Clock::time_point now, const std::filesystem::path& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError(dir.string() + ": cannot create the report folder: " + error.message());
   io::writeTextFile(dir / "report.json", reportJson(view, now).dump(2) + "\n");
   io::writeTextFile(dir / "report.svg", reportSvg(view));
+  io::writeTextFile(dir / "timeline.svg", timelineSvg(view, now));
 }
 
 }  // namespace dodge::monitor

@@ -369,6 +369,18 @@ struct Drill {
     for (const std::size_t k : gone) {
       EXPECT_NE(words.find("robot " + report["robots"][k]["id"].dump() + " at "), std::string::npos) << words;
     }
+    // The timeline has each death and a committed re-plan, and its picture was written.
+    for (const std::size_t k : gone) {
+      bool seen = false;
+      for (const auto& e : report["timeline"]["events"]) {
+        seen = seen || (e["event"] == "declared dead" && e["robot"] == report["robots"][k]["id"]);
+      }
+      EXPECT_TRUE(seen) << "no death of robot index " << k << " in the timeline";
+    }
+    bool committed = false;
+    for (const auto& e : report["timeline"]["events"]) committed = committed || e["event"] == "re-plan committed";
+    EXPECT_TRUE(committed);
+    EXPECT_TRUE(std::filesystem::is_regular_file(fleet.out() / "timeline.svg"));
     if (verdict["overlap"] == 0) {
       EXPECT_EQ(svg.find("url(#overlap)\"/>"), std::string::npos) << "the picture hatches overlap";
     }

@@ -676,7 +676,7 @@ TEST(Report, SvgIsWellFormedWithOrWithoutEveryPlan) {
   EXPECT_EQ(lines, kRobots - 1);
 }
 
-TEST(Report, WriteReportWritesBothFiles) {
+TEST(Report, WriteReportWritesTheJsonThePictureAndTheTimeline) {
   Fleet f;
   halfway(f);
   testing_support::TempDir tmp;
@@ -688,6 +688,7 @@ TEST(Report, WriteReportWritesBothFiles) {
   };
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "report.json")), reportJson(f.view, f.now));
   EXPECT_EQ(slurp(dir / "report.svg"), reportSvg(f.view));
+  EXPECT_EQ(slurp(dir / "timeline.svg"), timelineSvg(f.view, f.now));
 }
 
 }  // namespace
@@ -778,6 +779,23 @@ TEST(Verdict, ADeathAndItsReplanGiveOneVerdictInEveryOutput) {
   const nlohmann::json j = reportJson(f.view, end);
   EXPECT_EQ(j["verdict"]["line"], verdictLine(v));
   EXPECT_EQ(j["verdict"]["deaths"][0]["replanned_by"], nlohmann::json::array({0, 1}));
+
+  // The timeline: each event once, in the order it happened.
+  std::vector<std::string> kinds;
+  for (const auto& e : j["timeline"]["events"]) kinds.push_back(e["event"].get<std::string>() + " " + e["robot"].dump());
+  EXPECT_EQ(kinds, (std::vector<std::string>{"planned 0", "planned 1", "planned 2", "planned 3", "heard 0", "heard 1",
+                                             "heard 2", "heard 3", "re-plan committed 0", "declared dead 2",
+                                             "new route 0", "new route 1", "finished 0", "finished 1", "finished 3"}));
+  EXPECT_DOUBLE_EQ(j["timeline"]["events"][9]["t_s"].get<double>(), 1.2);
+  // Robot 0 drove its whole new route; all its routes together, as the plot counts them.
+  EXPECT_EQ(j["timeline"]["driven"]["0"].back()[1], replanned.route.size());
+  EXPECT_EQ(j["timeline"]["driven"]["2"].back()[1], 8);
+  const std::string timeline = timelineSvg(f.view, end);
+  EXPECT_NE(timeline.find("re-plan epoch 1 committed by robot 0"), std::string::npos);
+  EXPECT_NE(timeline.find("robot 2 declared dead"), std::string::npos);
+  std::size_t plots = 0;
+  for (auto at = timeline.find("<polyline"); at != std::string::npos; at = timeline.find("<polyline", at + 1)) ++plots;
+  EXPECT_EQ(plots, static_cast<std::size_t>(kRobots));
 }
 
 // Every robot done or dead and mini-cells left: the verdict says how many, the picture marks them.

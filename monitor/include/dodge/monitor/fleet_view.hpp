@@ -73,6 +73,26 @@ struct RobotView {
   Clock::time_point declared{};
   double detection_s = 0.0;
   bool came_back = false;  // heard again after it was declared dead (it takes no cells)
+  // Mini-cells driven on routes an accepted newer plan replaced (the timeline counts all).
+  std::uint32_t driven_before = 0;
+};
+
+// What happened when, for the report's timeline.
+struct TimelineEvent {
+  enum class Kind { heard, planned, declared_dead, replan_committed, new_route, finished };
+  Clock::time_point at{};
+  int robot = 0;  // the robot's id (for replan_committed: the coordinator's)
+  Kind kind = Kind::heard;
+  std::uint32_t epoch = 0;
+};
+std::string_view toString(TimelineEvent::Kind kind);  // "heard", "planned", "declared dead", ...
+
+// Mini-cells a robot has driven, all its routes together, at a moment (at most one sample per
+// robot every 100 ms, and each route's end).
+struct DriveSample {
+  Clock::time_point at{};
+  std::size_t robot_index = 0;
+  std::uint32_t driven = 0;
 };
 
 // One re-planning epoch as the monitor saw it.
@@ -93,6 +113,8 @@ class FleetView {
   void onProgress(const agent::Progress& message, Clock::time_point now);
   void onCommit(const agent::ReplanCommit& message, Clock::time_point now);
   const std::vector<ReplanView>& replans() const { return replans_; }
+  const std::vector<TimelineEvent>& events() const { return events_; }
+  const std::vector<DriveSample>& driveSamples() const { return samples_; }
 
   const config::Mission& mission() const { return *mission_; }
   std::uint64_t missionHash() const { return mission_hash_; }
@@ -167,6 +189,9 @@ class FleetView {
   agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds> rejected_;
   std::function<void(std::string_view)> log_;
   std::vector<ReplanView> replans_;
+  std::vector<TimelineEvent> events_;
+  std::vector<DriveSample> samples_;
+  std::vector<Clock::time_point> last_sample_;  // per robot index
 };
 
 }  // namespace dodge::monitor

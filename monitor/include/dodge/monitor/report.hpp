@@ -9,7 +9,8 @@
 // (null before any progress), replica_digest}], coverable_mini_cells, covered_mini_cells,
 // coverage_fraction, complete, all_finished, overlap, ratio, replicas_agree, verdict {state,
 // words, line, coverage_fraction, planned_ratio, final_ratio, overlap, deaths [{id, at_s,
-// replanned_by}]} (verdict.hpp), rejected {unknown_robot: n, ...}, rejected_total, restarts.
+// replanned_by}]} (verdict.hpp), timeline {events [{t_s, robot, event, epoch}], driven {robot id:
+// [[t_s, mini-cells driven], ...]}}, rejected {unknown_robot: n, ...}, rejected_total, restarts.
 
 #include <filesystem>
 #include <string>
@@ -28,7 +29,13 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now);
 // has an empty subarea and no route.
 std::string reportSvg(const FleetView& view);
 
-// Writes dir/report.json and dir/report.svg, creating `dir` if needed; throws dodge::InputError
+// The timeline: every robot's events on a time axis from the mission's first message (heard,
+// planned, declared dead, new route, finished; a committed re-plan across all rows), then the
+// mini-cells each robot has driven over time (all its routes together), so a stall or a slow
+// re-plan shows at a glance.
+std::string timelineSvg(const FleetView& view, Clock::time_point now);
+
+// Writes dir/report.json, dir/report.svg and dir/timeline.svg, creating `dir` if needed; throws dodge::InputError
 // naming the path that could not be made or written.
 void writeReport(const FleetView& view, Clock::time_point now, const std::filesystem::path& dir);
 
