@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   iproute2 procps
+  libcpp-httplib-dev chromium
 )
 
 missing=()

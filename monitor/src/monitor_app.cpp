@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <type_traits>
 #include <variant>
 
@@ -18,6 +20,8 @@
 #include "dodge/core/args.hpp"
 #include "dodge/core/error.hpp"
 #include "dodge/monitor/fleet_view.hpp"
+#include "dodge/monitor/http_view.hpp"
+#include "dodge/monitor/live_state.hpp"
 #include "dodge/monitor/report.hpp"
 #include "dodge/monitor/verdict.hpp"
 #include "dodge/monitor/terminal_view.hpp"
@@ -26,7 +30,7 @@ namespace dodge::monitor {
 
 const char* const kMonitorUsage =
     "usage: dodge-monitor --mission FILE [--domain D] [--out DIR] [--timeout S] [--view MODE]\n"
-    "                     [--dds-profile FILE]\n"
+    "                     [--dds-profile FILE] [--http [ADDR:]PORT]\n"
     "\n"
     "Watches the fleet of a mission over DDS: who is alive, what each robot planned, how far it\n"
     "has driven, coverage, overlap, ratio and whether the robots' replicas agree. Publishes\n"
@@ -41,13 +45,15 @@ const char* const kMonitorUsage =
     "                      (tty when standard output is a terminal, else plain; the default)\n"
     "  --dds-profile FILE  Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else\n"
     "                      the loopback-only configs/dds/loopback.xml)\n"
+    "  --http [ADDR:]PORT  also serve a live view to browsers at http://ADDR:PORT/ (ADDR\n"
+    "                      127.0.0.1 when left out; read-only; the page fetches nothing else)\n"
     "  --help              this text\n"
     "\n"
     "exit status: 0 every free mini-cell covered and every robot finished; 1 timeout, or the\n"
     "fleet fell silent first; 2 bad command line; 128+N stopped by signal N.\n";
 
 std::optional<MonitorOptions> parseMonitorArgs(const std::vector<std::string>& argv) {
-  const Args args("dodge-monitor", argv, {"--mission", "--domain", "--out", "--timeout", "--view", "--dds-profile"},
+  const Args args("dodge-monitor", argv, {"--mission", "--domain", "--out", "--timeout", "--view", "--dds-profile", "--http"},
                   {"--help"});
   if (args.has("--help")) return std::nullopt;
   MonitorOptions o;
@@ -58,6 +64,10 @@ std::optional<MonitorOptions> parseMonitorArgs(const std::vector<std::string>& a
   o.out_dir = args.valueOr("--out", "out");
   o.timeout_s = static_cast<int>(args.integer("--timeout", 1, 86400, 600));
   if (const auto p = args.value("--dds-profile")) o.dds_profile = *p;
+  if (const auto h = args.value("--http")) {
+    parseHttpAddress(*h);  // refused here, before any DDS, when malformed
+    o.http = *h;
+  }
   const std::string view = args.valueOr("--view", "auto");
   if (view == "auto") o.view = ViewMode::automatic;
   else if (view == "tty") o.view = ViewMode::tty;
@@ -199,6 +209,26 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     log.line(hello.str());
   }
 
+  std::unique_ptr<HttpView> http;
+  if (options.http) {
+    const HttpAddress address = parseHttpAddress(*options.http);
+    http = std::make_unique<HttpView>(address);
+    log.line("monitor: live view at http://" + address.host + ":" + std::to_string(http->port()) + "/" +
+             (address.host.starts_with("127.") || address.host == "localhost" ? "" : " (not loopback: anyone who can reach this address sees it)"));
+  }
+  // The browser view gets a new state at most every 50 ms, and each second when nothing changed.
+  Clock::time_point next_http{};
+  std::optional<Clock::time_point> http_seen;
+  const auto pushHttp = [&](Clock::time_point now, bool force) {
+    if (!http) return;
+    const auto seen = view.lastAccepted();
+    if (!force && now < next_http && seen == http_seen) return;
+    if (!force && seen == http_seen && now < next_http + std::chrono::milliseconds(950)) return;
+    http->update(liveState(view, now).dump());
+    http_seen = seen;
+    next_http = now + std::chrono::milliseconds(50);
+  };
+
   const auto deadline = Clock::now() + std::chrono::seconds(options.timeout_s);
   Clock::time_point next_publish{};
   RobotEvents events(mission.robots.size());
@@ -207,6 +237,11 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     node.publish(view.coverageState(now));
     display.last(view, now);
     writeReport(view, now, options.out_dir);
+    if (http) {
+      pushHttp(now, true);
+      // Open pages take the final state before the server goes.
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
     log.line("monitor: " + end.why + "; " + statusLine(view, now));
     log.line("monitor: verdict: " + verdictLine(verdictOf(view)));
     log.line("monitor: report written to " + (options.out_dir / "report.json").string() + " and report.svg");
@@ -224,6 +259,7 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
       next_publish = now + std::chrono::milliseconds(500);
     }
     display.show(view, now);
+    pushHttp(now, false);
     if (const auto end = missionEnd(view, now, deadline, options.timeout_s,
                                     std::chrono::milliseconds(mission.timing.heartbeat_period_ms))) {
       return finish(*end, now);

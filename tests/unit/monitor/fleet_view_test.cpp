@@ -15,6 +15,7 @@
 
 #include "dodge/config/mission.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/monitor/live_state.hpp"
 #include "dodge/monitor/report.hpp"
 #include "dodge/monitor/verdict.hpp"
 #include "dodge/monitor/terminal_view.hpp"
@@ -796,6 +797,28 @@ TEST(Verdict, ADeathAndItsReplanGiveOneVerdictInEveryOutput) {
   std::size_t plots = 0;
   for (auto at = timeline.find("<polyline"); at != std::string::npos; at = timeline.find("<polyline", at + 1)) ++plots;
   EXPECT_EQ(plots, static_cast<std::size_t>(kRobots));
+}
+
+// The browser view's state: the verdict's words, every robot with its final subarea, the grid,
+// recent events, and no file path (the mission is named by its hash).
+TEST(LiveState, SaysWhatTheVerdictSaysAndNamesNoFile) {
+  Fleet f;
+  f.sendPlans();
+  f.beatAll(0);
+  halfway(f);
+  const nlohmann::json j = liveState(f.view, f.now);
+  const Verdict v = verdictOf(f.view);
+  EXPECT_EQ(j["verdict"]["words"], v.words);
+  EXPECT_EQ(j["verdict"]["line"], verdictLine(v));
+  ASSERT_EQ(j["robots"].size(), static_cast<std::size_t>(kRobots));
+  for (int k = 0; k < kRobots; ++k) {
+    EXPECT_EQ(j["robots"][k]["subarea"].get<std::vector<map::CellId>>(), v.final_assignment.subareas[static_cast<std::size_t>(k)].cells);
+    EXPECT_EQ(j["robots"][k]["covered"], f.view.robots()[static_cast<std::size_t>(k)].covered);
+  }
+  EXPECT_EQ(j["grid"]["blocked"].get<std::string>().size(), static_cast<std::size_t>(f.mission.grid.size()));
+  EXPECT_FALSE(j["events"].empty());
+  EXPECT_EQ(j.dump().find(f.mission.source), std::string::npos) << "the mission's file path is in the page's state";
+  EXPECT_EQ(j["mission_hash"].get<std::string>().size(), 16U);
 }
 
 // Every robot done or dead and mini-cells left: the verdict says how many, the picture marks them.

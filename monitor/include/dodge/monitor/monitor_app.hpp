@@ -27,6 +27,7 @@ struct MonitorOptions {
   std::filesystem::path out_dir = "out";
   int timeout_s = 600;
   ViewMode view = ViewMode::automatic;
+  std::optional<std::string> http;  // --http PORT or ADDR:PORT: serve the browser view there
 };
 
 extern const char* const kMonitorUsage;
