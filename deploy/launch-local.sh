@@ -4,29 +4,32 @@
 # Stops and reaps every process it started and removes the Fast DDS shared-memory files nobody
 # uses any more when it ends, however it ends (mission over, Ctrl-C, error).
 #
-#   deploy/launch-local.sh N [--mission FILE] [--domain D] [--out DIR] [--speed X]
+#   deploy/launch-local.sh N [--mission FILE] [--domain D] [--out DIR] [--speed X] [--http PORT]
 #
 # Without --mission: configs/missions/yard-4.yaml for N = 4 (the yard map embedded in dodge),
 # otherwise that mission with N robots at seeded starts (dodge mission --robots N); with
 # --mission, N must be its number of robots. --speed overrides its driving speed. Logs and
 # routes go to DIR (default out/fleet): agent-K.log, route-K.csv, monitor.log, report.json,
 # report.svg. Binaries come from build/release (DODGE_BUILD_DIR to change); build them first,
-# as deploy/run.sh does. Exits with the monitor's status: 0 when every free cell was covered.
+# as deploy/run.sh does. --http PORT also serves the monitor's live view on
+# http://127.0.0.1:PORT/ (a browser on this machine). Exits with the monitor's status: 0 when
+# every free cell was covered.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DODGE_BUILD_DIR:-$root/build/release}"
 
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 1 ]] || usage
 robots="$1"; shift
 [[ "$robots" =~ ^[0-9]+$ && "$robots" -ge 1 && "$robots" -le 20 ]] || { echo "launch-local: N: expected 1..20 robots, found '$robots'" >&2; exit 2; }
-mission="" domain=0 out="$root/out/fleet" speed=""
+mission="" domain=0 out="$root/out/fleet" speed="" http=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --mission) mission="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --speed) speed="$2"; shift 2 ;;
+    --http) http=(--http "127.0.0.1:$2"); shift 2 ;;
     -h|--help) usage ;;
     *) echo "launch-local: unknown option '$1'" >&2; usage ;;
   esac
@@ -89,7 +92,7 @@ for id in $ids; do
 done
 # The monitor in the foreground (its own process group member, so Ctrl-C reaches it too).
 set +e
-"$monitor" --mission "$mission" --domain "$domain" --out "$out" 2> >(tee "$out/monitor.log" >&2) &
+"$monitor" --mission "$mission" --domain "$domain" --out "$out" "${http[@]}" 2> >(tee "$out/monitor.log" >&2) &
 monitor_pid=$!
 pids+=("$monitor_pid")
 wait "$monitor_pid"

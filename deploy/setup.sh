@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   iproute2 procps
-  libcpp-httplib-dev chromium
+  libcpp-httplib-dev chromium python3
 )
 
 missing=()

@@ -102,7 +102,8 @@ std::string routeProblem(const map::CellGrid& grid, const std::vector<agent::Min
 FleetView::FleetView(const config::Mission& mission, std::uint64_t mission_hash)
     : mission_(&mission),
       mission_hash_(mission_hash),
-      drive_counts_(static_cast<std::size_t>(mission.grid.miniRows() * mission.grid.miniCols()), 0) {
+      drive_counts_(static_cast<std::size_t>(mission.grid.miniRows() * mission.grid.miniCols()), 0),
+      first_driver_(drive_counts_.size(), -1) {
   for (const auto& r : mission.robots) {
     RobotView view;
     view.id = r.id;
@@ -278,10 +279,18 @@ std::size_t FleetView::miniIndex(agent::MiniCell m) const {
 
 void FleetView::drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta) {
   for (std::uint32_t k = from; k < to; ++k) {
-    auto& count = drive_counts_[miniIndex(robot.plan.route[k])];
+    const std::size_t at = miniIndex(robot.plan.route[k]);
+    auto& count = drive_counts_[at];
+    if (delta > 0 && first_driver_[at] < 0) first_driver_[at] = static_cast<int>(&robot - robots_.data());
     if (delta > 0 && count++ == 0) ++covered_mini_cells_;
     if (delta < 0 && --count == 0) --covered_mini_cells_;
   }
+}
+
+int FleetView::firstDriver(map::MiniCell m) const {
+  const map::CellGrid& g = mission_->grid;
+  if (m.row < 0 || m.row >= g.miniRows() || m.col < 0 || m.col >= g.miniCols()) return -1;
+  return first_driver_[miniIndex(agent::MiniCell{m.row, m.col})];
 }
 
 int FleetView::driveCount(map::MiniCell m) const {

@@ -216,17 +216,17 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     log.line("monitor: live view at http://" + address.host + ":" + std::to_string(http->port()) + "/" +
              (address.host.starts_with("127.") || address.host == "localhost" ? "" : " (not loopback: anyone who can reach this address sees it)"));
   }
-  // The browser view gets a new state at most every 50 ms, and each second when nothing changed.
-  Clock::time_point next_http{};
+  // The browser view gets a new state at most every 100 ms, and each second when nothing changed.
+  Clock::time_point last_http{};
   std::optional<Clock::time_point> http_seen;
   const auto pushHttp = [&](Clock::time_point now, bool force) {
     if (!http) return;
     const auto seen = view.lastAccepted();
-    if (!force && now < next_http && seen == http_seen) return;
-    if (!force && seen == http_seen && now < next_http + std::chrono::milliseconds(950)) return;
+    if (!force && now < last_http + std::chrono::milliseconds(100)) return;
+    if (!force && seen == http_seen && now < last_http + std::chrono::seconds(1)) return;
     http->update(liveState(view, now).dump());
     http_seen = seen;
-    next_http = now + std::chrono::milliseconds(50);
+    last_http = now;
   };
 
   const auto deadline = Clock::now() + std::chrono::seconds(options.timeout_s);

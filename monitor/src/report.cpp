@@ -235,11 +235,20 @@ std::string timelineSvg(const FleetView& view, Clock::time_point now) {
   for (std::size_t k = 0; k < robots; ++k) {
     svg << "<polyline fill=\"none\" stroke=\"" << io::robotColour(static_cast<int>(k)) << "\" stroke-width=\"2\" points=\"" << kLeft << ','
         << plot_top + kPlot << ' ';
+    const DriveSample* last = nullptr;
     for (const DriveSample& d : view.driveSamples()) {
       if (d.robot_index != k) continue;
       svg << x(since(d.at)) << ',' << plot_top + kPlot * (1.0 - static_cast<double>(d.driven) / most) << ' ';
+      last = &d;
     }
     svg << "\"/>\n";
+    // Robots driving at one speed draw one line: each line's end names its robot.
+    if (last != nullptr) {
+      const double ex = x(since(last->at));
+      const double ey = plot_top + kPlot * (1.0 - static_cast<double>(last->driven) / most);
+      svg << "<circle cx=\"" << ex << "\" cy=\"" << ey << "\" r=\"3\" fill=\"" << io::robotColour(static_cast<int>(k))
+          << "\" stroke=\"#202020\"/><text x=\"" << ex + 5.0 << "\" y=\"" << ey + 4.0 << "\">" << view.robots()[k].id << "</text>\n";
+    }
   }
   svg << "</svg>\n";
   return svg.str();

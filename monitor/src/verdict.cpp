@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 
 #include "dodge/plan/metrics.hpp"
 
@@ -36,26 +35,35 @@ Verdict verdictOf(const FleetView& view) {
   v.coverage_fraction = view.coverageFraction();
   v.planned_ratio = view.ratio();
 
+  // The cells each robot covered itself: all four mini-cells driven by it first.
+  std::vector<std::vector<map::CellId>> covered(view.robots().size());
+  for (map::CellId id = 0; id < grid.size(); ++id) {
+    if (!grid.isFree(id)) continue;
+    const map::Cell c = grid.cell(id);
+    const int k = view.firstDriver({2 * c.row, 2 * c.col});
+    if (k < 0) continue;
+    bool all = true;
+    for (int dr = 0; dr < 2; ++dr) {
+      for (int dc = 0; dc < 2; ++dc) all = all && view.firstDriver({2 * c.row + dr, 2 * c.col + dc}) == k;
+    }
+    if (all) covered[static_cast<std::size_t>(k)].push_back(id);
+  }
   bool all_planned = true;
   std::size_t longest = 0;
-  for (const RobotView& r : view.robots()) {
+  for (std::size_t k = 0; k < view.robots().size(); ++k) {
+    const RobotView& r = view.robots()[k];
     all_planned = all_planned && r.has_plan;
     plan::Subarea subarea;
-    if (r.dead) {
-      // Only what it covered: the cells whose four mini-cells it drove (a cell it drove in part
-      // is re-planned whole to another robot).
-      std::map<map::CellId, int> driven;
-      for (std::uint32_t k = 0; k < r.covered && k < r.plan.route.size(); ++k) {
-        ++driven[grid.id({r.plan.route[k].row / 2, r.plan.route[k].col / 2})];
-      }
-      for (const auto& [cell, minis] : driven) {
-        if (minis >= 4) subarea.cells.push_back(cell);
-      }
-      longest = std::max<std::size_t>(longest, r.covered);
-    } else {
-      subarea.cells.assign(r.plan.subarea_cells.begin(), r.plan.subarea_cells.end());
-      longest = std::max(longest, r.plan.route.size());
+    subarea.cells = covered[k];
+    if (!r.dead) {
+      // A live robot: its last plan, and what it covered on earlier routes (an execution re-plan
+      // leaves those out of the new one).
+      subarea.cells.insert(subarea.cells.end(), r.plan.subarea_cells.begin(), r.plan.subarea_cells.end());
+      std::sort(subarea.cells.begin(), subarea.cells.end());
+      subarea.cells.erase(std::unique(subarea.cells.begin(), subarea.cells.end()), subarea.cells.end());
     }
+    // Its whole drive: earlier routes, then the last one (a dead robot only as far as it got).
+    longest = std::max<std::size_t>(longest, r.driven_before + (r.dead ? r.covered : r.plan.route.size()));
     v.final_assignment.subareas.push_back(std::move(subarea));
   }
   v.overlap = plan::computeMetrics(grid, v.final_assignment).overlap_cells;

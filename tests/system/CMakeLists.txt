@@ -27,6 +27,12 @@ gtest_discover_tests(ros_path_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS system
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
 
+# The browser view's test opens the page in headless Chromium (Debian chromium, deploy/setup.sh).
+find_program(DODGE_CHROMIUM chromium DOC "Chromium, for the browser view's test (Debian package chromium)")
+if(NOT DODGE_CHROMIUM)
+  set(DODGE_CHROMIUM "chromium-not-found-run-deploy-setup.sh")
+endif()
+
 # Whole fleets: dodge-monitor and dodge-agent processes, a DDS domain per test.
 add_executable(fleet_test fleet_test.cpp)
 target_link_libraries(fleet_test PRIVATE dodge::config dodge::policy GTest::gtest GTest::gtest_main)
@@ -34,7 +40,10 @@ target_include_directories(fleet_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/suppor
 target_compile_definitions(fleet_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
   DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>"
-  DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>")
+  DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>"
+  DODGE_CHROMIUM="${DODGE_CHROMIUM}"
+  DODGE_BROWSER_WATCH="${CMAKE_CURRENT_SOURCE_DIR}/browser_watch.py"
+  DODGE_BROWSER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/browser")
 # dodge too: deploy/launch-local.sh, which one test runs, normalizes the mission with it.
 add_dependencies(fleet_test dodge-agent dodge-monitor dodge)
 dodge_set_warnings(fleet_test)

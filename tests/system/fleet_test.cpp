@@ -101,11 +101,15 @@ class Fleet {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return start(std::move(argv), "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
   }
-  ChildProcess& monitor(const std::string& mission, int timeout_s) {
-    return start({DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
-                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"},
-                 "monitor");
+  ChildProcess& monitor(const std::string& mission, int timeout_s, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
+                                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return start(std::move(argv), "monitor");
   }
+  // Any other process of the test (a browser, a watcher), reaped with the fleet.
+  ChildProcess& other(std::vector<std::string> argv, const std::string& log_name) { return start(std::move(argv), log_name); }
+  const fs::path& dir() const { return dir_.path(); }
   const fs::path& out() const { return out_; }
   nlohmann::json report() const {
     std::ifstream in(out_ / "report.json");
@@ -510,6 +514,61 @@ TEST(Drill, ARobotStoppedWithSigtermLeavesAndIsReplannedAtOnce) {
   d.expectSurvived({0}, 128 + SIGTERM);
   EXPECT_LT(d.fleet.report()["robots"][0]["detection_s"].get<double>(),
             d.mission.timing.dead_after_ms / 1000.0 / 2) << "declared on its leaving beat, not on the timeout";
+}
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The browser view during a drill, in a real browser: dodge-monitor --http, headless Chromium on
+// the page, and tests/system/browser_watch.py reading what the page shows over the DevTools
+// protocol. Screenshots (during.png once the page lists the death, complete.png at the end) go
+// to the build tree's tests/system/browser/, kept after the test.
+TEST(Browser, TheLiveViewShowsADrillItsDeathAndItsVerdict) {
+  Fleet fleet;
+  fleet.withoutSharedMemory();
+  const double speed = 100;
+  const dodge::config::Mission mission = drillMission("yard-4.yaml", dodge::config::ReplanParticipants::neighbours, speed, 0);
+  const std::string file = fleet.write("yard-4.yaml", mission);
+  const int http_port = 18000 + domainId();
+  const int cdp_port = 19000 + domainId();
+  const std::string url = "http://127.0.0.1:" + std::to_string(http_port) + "/";
+  ChildProcess& monitor = fleet.monitor(file, 60, {"--http", "127.0.0.1:" + std::to_string(http_port)});
+  ASSERT_TRUE(waitForLine(monitor, "live view at " + url, 10s)) << fleet.logs();
+  fleet.other({DODGE_CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+               "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=" + std::to_string(cdp_port),
+               "--user-data-dir=" + (fleet.dir() / "chromium").string(), "--window-size=1200,900", url},
+              "chromium");
+  const fs::path shots = fs::path(DODGE_BROWSER_OUTPUT_DIR);
+  ChildProcess& watch = fleet.other({"/usr/bin/python3", DODGE_BROWSER_WATCH, std::to_string(cdp_port), shots.string(), "90"}, "watch");
+  std::vector<ChildProcess*> agents;
+  for (const auto& r : mission.robots) agents.push_back(&fleet.agent(file, r.id));
+  ASSERT_TRUE(waitAlongRoute(*agents[1], 0.25, speed)) << fleet.logs();
+  agents[1]->signal(SIGKILL);
+  const auto code = monitor.waitFor(60s);
+  ASSERT_TRUE(code.has_value()) << fleet.logs();
+  EXPECT_EQ(*code, 0) << fleet.logs();
+  const auto watched = watch.waitFor(30s);
+  ASSERT_TRUE(watched.has_value()) << "the page never said complete\n" << fleet.logs();
+  EXPECT_EQ(*watched, 0) << fleet.logs();
+  const std::string out = watch.output();
+  const auto last = out.rfind("{\"connection\"");
+  ASSERT_NE(last, std::string::npos) << out;
+  const nlohmann::json shown = nlohmann::json::parse(out.substr(last, out.find('\n', last) - last));
+  const std::string dead = std::to_string(mission.robots[1].id);
+  EXPECT_EQ(shown["robots"], "4") << shown.dump();
+  EXPECT_EQ(shown["rows"], 4) << shown.dump();
+  EXPECT_EQ(shown["coverage"], "100.0%") << shown.dump();
+  EXPECT_EQ(shown["verdict"].get<std::string>().rfind("complete despite 1 death: robot " + dead + " at ", 0), 0U) << shown.dump();
+  EXPECT_NE(shown["events"].get<std::string>().find("robot " + dead + " declared dead"), std::string::npos) << shown.dump();
+  EXPECT_NE(shown["events"].get<std::string>().find("re-plan committed"), std::string::npos) << shown.dump();
+  // What the page showed is what the report says.
+  EXPECT_EQ(shown["verdict"], fleet.report()["verdict"]["words"]);
+  EXPECT_TRUE(fs::is_regular_file(shots / "during.png"));
+  EXPECT_TRUE(fs::is_regular_file(shots / "complete.png"));
+  std::cout << "[ measured ] page delay median " << shown["latency_ms"].get<std::string>() << " ms over "
+            << shown["updates"].get<std::string>() << " updates; screenshots in " << shots.string() << "\n";
 }
 
 }  // namespace

@@ -140,6 +140,8 @@ class FleetView {
   bool complete() const { return covered_mini_cells_ == coverableMiniCells(); }
   // How many robots drove mini-cell `m` along their current routes (0 outside the grid).
   int driveCount(map::MiniCell m) const;
+  // The index of the robot that drove mini-cell `m` first, on any of its routes; -1 for none.
+  int firstDriver(map::MiniCell m) const;
   // Every robot has said it is done, or has driven its whole route.
   bool allFinished() const;
 
@@ -179,6 +181,7 @@ class FleetView {
   std::uint64_t mission_hash_;
   std::vector<RobotView> robots_;
   std::vector<std::uint8_t> drive_counts_;  // per mini-cell, row-major: robots that drove it
+  std::vector<int> first_driver_;           // per mini-cell: robot index, -1 before anyone drove it
   int covered_mini_cells_ = 0;              // mini-cells with a non-zero drive count
   int overlap_ = 0;
   double ratio_ = 0.0;

@@ -4,10 +4,12 @@
 //
 // - coverage: mini-cells driven (the union over every robot's driven prefix of its current
 //   route, a dead robot's included), of those the map has;
-// - the final assignment: each robot's last plan, but a dead robot only with the cells it drove
-//   before it died (the rest was re-planned away from it). Its overlap is r_o of eq. (4) over
-//   those subareas, in cells, and its ratio the longest route driven in it (a live robot's route,
-//   a dead robot's driven prefix) over coverable mini-cells / robots;
+// - the final assignment: what each robot covered itself (cells whose four mini-cells it drove
+//   first, on any route) and, for a live robot, its last plan; a dead robot holds only what it
+//   covered (the rest was re-planned away from it). Its overlap is r_o of eq. (4) over those
+//   subareas, in cells, and its ratio the longest drive (a robot's earlier routes as far as it
+//   drove them, then its last route, or a dead robot's driven part) over coverable mini-cells /
+//   robots: how long the mission took against an even split;
 // - the planned ratio: that of the first complete plan, before any death (what the planner did);
 // - deaths: who, when (seconds from the mission's first message to the fleet's verdict) and
 //   which robots re-planned its cells;
