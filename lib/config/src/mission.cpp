@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <array>
 #include <bit>
 #include <fstream>
@@ -528,16 +529,12 @@ std::string quoted(const std::string& text) {
   return out + "\"";
 }
 
-// Shortest text that reads back as the same double.
+// Shortest text that reads back as the same double, in plain notation where that is shortest
+// (20, not 2e+01).
 std::string exactNumber(double value) {
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    if (std::stod(out.str()) == value) return out.str();
-  }
-  std::ostringstream out;
-  out << std::setprecision(17) << value;
-  return out.str();
+  char text[64];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
 }
 
 }  // namespace

@@ -109,6 +109,9 @@ TEST(MissionTest, FormattedMissionReadsBackWithTheSameHash) {
     EXPECT_EQ(back.planning.gamma, 0.3);
     EXPECT_EQ(back.execution.speed_cells_per_s, 123.456);
     EXPECT_EQ(back.replan.participants, mission.replan.participants);
+    // Numbers in their shortest plain form where that is shortest: 20, not 2e+01.
+    mission.execution.speed_cells_per_s = 20;
+    EXPECT_NE(formatMission(mission).find("speed_cells_per_s: 20}"), std::string::npos) << formatMission(mission);
   }
 }
 
