@@ -59,8 +59,7 @@ class Balancer {
     const std::size_t m = subareas_.size();
     for (std::size_t r = 0; r < m; ++r) refreshCuts(r);
     updateCan();
-    std::iota(order_.begin(), order_.end(), std::size_t{0});
-    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t x, std::size_t y) { return size(x) > size(y); });
+    sortBySize();
     const std::size_t smallest = size(order_.back());
     for (const std::size_t a : order_) {
       if (size(a) < smallest + 2) return false;  // no subarea is two cells smaller
@@ -95,8 +94,7 @@ class Balancer {
   // Every piece (as pieceStep finds them) of every subarea at least two cells larger than the
   // smallest, largest giver first, with every smaller subarea it touches, whatever the sizes
   // after; then every cell a neighbour could give the largest subarea: what balanceSubareas
-  // tries ahead when no step is left. Call after step() and
-  // pieceStep() have returned false.
+  // tries ahead of a settled partition (no step left).
   struct PieceMove {
     std::size_t giver = 0;
     std::size_t receiver = 0;
@@ -104,6 +102,7 @@ class Balancer {
   };
   std::vector<PieceMove> pieces() {
     std::vector<PieceMove> out;
+    sortBySize();
     const std::size_t smallest = size(order_.back());
     for (const std::size_t a : order_) {
       if (size(a) < smallest + 2) break;
@@ -133,6 +132,12 @@ class Balancer {
   int moved() const { return moved_; }
 
  private:
+  // order_: the subareas, largest first (ties: lower index).
+  void sortBySize() {
+    std::iota(order_.begin(), order_.end(), std::size_t{0});
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t x, std::size_t y) { return size(x) > size(y); });
+  }
+
   // Calls f(c) with piece_ set to each piece of a at each of its cut cells c (not its start, held
   // by a alone): each part beyond c alone, then c with all of them, since c is what holds them
   // to the rest.
@@ -477,9 +482,9 @@ std::optional<Trial> lookAhead(const map::CellGrid& grid, std::span<const map::C
     std::vector<Trial> next;
     for (const Trial& state : beam) {
       if (state.spread.first < smallestSize(state.partition) + 2) continue;
+      // Every state here is settled (balanceSubareas and each trial settle first).
       Partition probe = state.partition;
       Balancer balancer(grid, starts, probe.subareas);
-      if (balancer.step() || balancer.pieceStep()) continue;  // not settled: no look-ahead from here
       for (const auto& c : balancer.pieces()) {
         if (settles == 0) break;
         --settles;
