@@ -16,7 +16,13 @@ out="$(mktemp -d)"
 port=18990 cdp=18991
 view="${VIEW:-on}"
 cleanup() {
-  if [[ -n "${browser:-}" ]]; then kill "$browser" 2>/dev/null || true; wait "$browser" 2>/dev/null || true; fi
+  if [[ -n "${browser:-}" ]]; then
+    kill "$browser" 2>/dev/null || true
+    wait "$browser" 2>/dev/null || true
+    # Its renderers and helpers carry the profile folder on their command lines.
+    pkill -KILL -f -- "--user-data-dir=$out/chromium" 2>/dev/null || true
+    for _ in $(seq 50); do pgrep -f -- "--user-data-dir=$out/chromium" >/dev/null || break; sleep 0.1; done
+  fi
   [[ -n "${fleet:-}" ]] && kill -TERM "$fleet" 2>/dev/null && wait "$fleet" 2>/dev/null || true
   rm -rf "$out"
 }
@@ -44,8 +50,7 @@ if [[ $view != on ]]; then
   exit 0
 fi
 for _ in $(seq 100); do grep -q "live view at" "$out/fleet/monitor.log" 2>/dev/null && break; sleep 0.1; done
-chromium --headless --no-sandbox --disable-gpu --no-first-run --remote-debugging-address=127.0.0.1 \
-  --remote-debugging-port="$cdp" --user-data-dir="$out/chromium" --window-size=1200,900 "http://127.0.0.1:$port/" \
+bash "$root/tests/system/headless-chromium.sh" "$cdp" "$out/chromium" "http://127.0.0.1:$port/" \
   >"$out/chromium.log" 2>&1 &
 browser=$!
 shown="$(python3 "$root/tests/system/browser_watch.py" "$cdp" "$out/shots" 300 | tail -n 1)"

@@ -1,7 +1,8 @@
 #pragma once
 // Processes started by multi-process tests, each owned by an object that kills (SIGKILL) and
-// reaps it when it goes, so a failing assertion never leaves a daemon running. Output
-// (stdout and stderr together) goes to a log file that the test prints when it fails.
+// reaps it, and anything it started, when it goes, so a failing assertion never leaves a daemon
+// running. Output (stdout and stderr together) goes to a log file that the test prints when it
+// fails.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -49,16 +50,26 @@ class ChildProcess {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), envp.data());
+    // A process group of its own, led by the child: whatever it starts (a launch script's
+    // daemons, a browser's renderers) goes with it when the test ends.
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    const int rc = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), envp.data());
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) throw std::runtime_error("ChildProcess: cannot start " + argv_[0] + ": error " + std::to_string(rc));
   }
+  // Kills (SIGKILL) and reaps it if it still runs, and kills what is left of its process group
+  // either way (processes it started that outlived it).
   ~ChildProcess() {
     if (!status_) {
       ::kill(pid_, SIGKILL);
       int status = 0;
       waitpid(pid_, &status, 0);
     }
+    ::kill(-pid_, SIGKILL);
   }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

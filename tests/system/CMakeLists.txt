@@ -27,12 +27,8 @@ gtest_discover_tests(ros_path_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS system
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
 
-# The browser view's test opens the page in headless Chromium (Debian chromium, deploy/setup.sh).
-find_program(DODGE_CHROMIUM chromium DOC "Chromium, for the browser view's test (Debian package chromium)")
-if(NOT DODGE_CHROMIUM)
-  set(DODGE_CHROMIUM "chromium-not-found-run-deploy-setup.sh")
-endif()
-
+# The browser view's test opens the page in headless Chromium (Debian chromium, deploy/setup.sh)
+# through headless-chromium.sh, which keeps it on loopback.
 # Whole fleets: dodge-monitor and dodge-agent processes, a DDS domain per test.
 add_executable(fleet_test fleet_test.cpp)
 target_link_libraries(fleet_test PRIVATE dodge::config dodge::policy GTest::gtest GTest::gtest_main)
@@ -41,7 +37,7 @@ target_compile_definitions(fleet_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
   DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>"
   DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>"
-  DODGE_CHROMIUM="${DODGE_CHROMIUM}"
+  DODGE_HEADLESS_CHROMIUM="${CMAKE_CURRENT_SOURCE_DIR}/headless-chromium.sh"
   DODGE_BROWSER_WATCH="${CMAKE_CURRENT_SOURCE_DIR}/browser_watch.py"
   DODGE_BROWSER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/browser")
 # dodge too: deploy/launch-local.sh, which one test runs, normalizes the mission with it.

@@ -522,8 +522,8 @@ namespace {
 
 // ---------------------------------------------------------------------------------------------
 // The browser view during a drill, in a real browser: dodge-monitor --http, headless Chromium on
-// the page, and tests/system/browser_watch.py reading what the page shows over the DevTools
-// protocol. Screenshots (during.png once the page lists the death, complete.png at the end) go
+// the page (tests/system/headless-chromium.sh: nothing but loopback), and
+// tests/system/browser_watch.py reading what the page shows over the DevTools protocol. Screenshots (during.png once the page lists the death, complete.png at the end) go
 // to the build tree's tests/system/browser/, kept after the test.
 TEST(Browser, TheLiveViewShowsADrillItsDeathAndItsVerdict) {
   Fleet fleet;
@@ -536,9 +536,7 @@ TEST(Browser, TheLiveViewShowsADrillItsDeathAndItsVerdict) {
   const std::string url = "http://127.0.0.1:" + std::to_string(http_port) + "/";
   ChildProcess& monitor = fleet.monitor(file, 60, {"--http", "127.0.0.1:" + std::to_string(http_port)});
   ASSERT_TRUE(waitForLine(monitor, "live view at " + url, 10s)) << fleet.logs();
-  fleet.other({DODGE_CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-               "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=" + std::to_string(cdp_port),
-               "--user-data-dir=" + (fleet.dir() / "chromium").string(), "--window-size=1200,900", url},
+  fleet.other({"/bin/bash", DODGE_HEADLESS_CHROMIUM, std::to_string(cdp_port), (fleet.dir() / "chromium").string(), url},
               "chromium");
   const fs::path shots = fs::path(DODGE_BROWSER_OUTPUT_DIR);
   ChildProcess& watch = fleet.other({"/usr/bin/python3", DODGE_BROWSER_WATCH, std::to_string(cdp_port), shots.string(), "90"}, "watch");
