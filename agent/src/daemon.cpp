@@ -108,6 +108,8 @@ class AgentRun {
                  return std::make_unique<PolicyChooser>(loaded_, env, index, mission_.planning, options_.threads);
                }) {
     node_.setLogSink([this](std::string_view line) { log_.line(me_ + std::string(line)); });
+    node_.keepBeating(std::chrono::milliseconds(mission_.timing.heartbeat_period_ms),
+                      std::chrono::milliseconds(10 * mission_.timing.dead_after_ms));
     robot_.setLogSink([this](std::string_view line) { log_.line(line); });
     std::ostringstream hello;
     hello << me_ << "mission " << mission_.source << " (hash " << std::hex << hash_ << std::dec << "), "
@@ -191,6 +193,7 @@ class AgentRun {
       finished_at_ = now;
       log_.line(me_ + "route driven (" + std::to_string(robot_.executor()->covered()) + " mini-cells); dropped messages: " +
                 robot_.protocol().rejections().summary() + "; failed writes: " + node_.failedWrites() +
+                "; heartbeats written while busy: " + std::to_string(node_.beaconBeats()) +
                 "; waiting for the fleet to finish");
     }
     return std::nullopt;

@@ -1,22 +1,37 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  configs/dds/lan.xml: for real fleets on a robot network. NEVER used by tests or by the
-  development scripts: it sends discovery multicast (239.255.0.1) out of every interface.
-  Tests and scripts use loopback.xml.
+  configs/dds/lan.xml: for real fleets on a robot network, one robot per computer. Tests use it
+  only inside network namespaces of their own (deploy/netfleet.sh): it sends discovery
+  multicast (239.255.0.1) out of every interface, so it is never the default and never used on
+  this machine's own interfaces. Development scripts use loopback.xml.
 
-  Transports and discovery are Fast DDS's own defaults: UDPv4 on all interfaces plus shared
-  memory, SPDP over multicast, so robots on one LAN find each other without a peer list.
+  Transport: UDPv4 on every interface, no shared memory (no SHM transport, data sharing off).
+  Peers are on other computers, and a daemon killed while it holds a shared-memory lock would
+  make a monitor or tool on the same computer abort (loopback.xml says more). Discovery is Fast
+  DDS's default SPDP over multicast, so robots on one LAN find each other without a peer list.
   Select it on each robot with
     FASTRTPS_DEFAULT_PROFILES_FILE=/path/to/configs/dds/lan.xml
-  (Fast DDS 2.9 reads only that variable) and the same domain id everywhere.
+  (Fast DDS 2.9 reads only that variable) or dodge-agent --dds-profile, and the same domain id
+  everywhere.
 
   The QoS block between "qos:begin" and "qos:end" must stay identical to the one in
   loopback.xml (tests/system/dds_smoke_test.cpp checks it).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>dodge_udp_lan</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
     <participant profile_name="dodge_lan_participant" is_default_profile="true">
       <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>dodge_udp_lan</transport_id>
+        </userTransports>
         <builtin>
           <discovery_config>
             <!-- 10 s instead of Fast DDS's 20 s frees a vanished robot's discovery state
@@ -40,7 +55,8 @@
          choices counting lazy ones; 20000 leaves room for re-planning epochs. KEEP_ALL drops
          silently beyond max_samples, so the limit is explicit and resource limits agree with
          it (one instance: the topics have no key). The log is replayed to late joiners only
-         while its writer lives. The 100 ms heartbeat lets a reader notice a lost sample fast. -->
+         while its writer lives. The 100 ms heartbeat lets a reader notice a lost sample fast.
+         Data sharing is off on every endpoint: it is shared memory too. -->
     <data_writer profile_name="dodge_log_writer">
       <topic>
         <historyQos>
@@ -54,6 +70,9 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -81,6 +100,9 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -104,6 +126,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -126,6 +151,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -146,6 +174,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>BEST_EFFORT</kind>
         </reliability>
@@ -162,6 +193,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>BEST_EFFORT</kind>
         </reliability>

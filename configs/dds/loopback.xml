@@ -1,9 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   configs/dds/loopback.xml: dodge's default Fast DDS 2.9 profile. Everything stays on this
-  host: the only transports are UDPv4 bound to 127.0.0.1 and shared memory; discovery is
-  unicast to 127.0.0.1 only (no multicast locators at all, so nothing leaves through the
-  machine's real interfaces). Every test and launch script uses this file.
+  host: the only transport is UDPv4 bound to 127.0.0.1; discovery is unicast to 127.0.0.1 only
+  (no multicast locators at all, so nothing leaves through the machine's real interfaces).
+  Every test and launch script uses this file.
+
+  No shared memory (no SHM transport, data sharing off): in Fast DDS 2.9 a process killed with
+  SIGKILL while it holds a shared-memory lock makes its peers abort ("Interprocess mutex timeout
+  ... owner died", or PDP.cpp's liveliness assertion), and killed robots are what dodge is built
+  to survive. README "DDS profiles" has the drill that measures it.
 
   Fast DDS 2.9 reads it only through the environment variable
     FASTRTPS_DEFAULT_PROFILES_FILE=/path/to/configs/dds/loopback.xml
@@ -28,11 +33,6 @@
         </interfaceWhiteList>
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>dodge_shm</transport_id>
-        <type>SHM</type>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
-      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="dodge_loopback_participant" is_default_profile="true">
@@ -40,7 +40,6 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>dodge_udp_loopback</transport_id>
-          <transport_id>dodge_shm</transport_id>
         </userTransports>
         <builtin>
           <discovery_config>
@@ -84,7 +83,8 @@
          choices counting lazy ones; 20000 leaves room for re-planning epochs. KEEP_ALL drops
          silently beyond max_samples, so the limit is explicit and resource limits agree with
          it (one instance: the topics have no key). The log is replayed to late joiners only
-         while its writer lives. The 100 ms heartbeat lets a reader notice a lost sample fast. -->
+         while its writer lives. The 100 ms heartbeat lets a reader notice a lost sample fast.
+         Data sharing is off on every endpoint: it is shared memory too. -->
     <data_writer profile_name="dodge_log_writer">
       <topic>
         <historyQos>
@@ -98,6 +98,9 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -125,6 +128,9 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -148,6 +154,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -170,6 +179,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -190,6 +202,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>BEST_EFFORT</kind>
         </reliability>
@@ -206,6 +221,9 @@
         </historyQos>
       </topic>
       <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
         <reliability>
           <kind>BEST_EFFORT</kind>
         </reliability>

@@ -55,3 +55,18 @@ target_compile_definitions(cli_signal_test PRIVATE DODGE_CLI_BIN="$<TARGET_FILE:
 add_dependencies(cli_signal_test dodge)
 dodge_set_warnings(cli_signal_test)
 gtest_discover_tests(cli_signal_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
+
+# The kill drill: dds-churn-node participants killed and restarted 50 times on the default
+# profile (label drill: run by .ci/run with every other test).
+add_executable(dds-churn-node dds_churn_node.cpp)
+target_link_libraries(dds-churn-node PRIVATE dodge::dds)
+dodge_set_warnings(dds-churn-node)
+add_executable(churn_test churn_test.cpp)
+target_link_libraries(churn_test PRIVATE GTest::gtest GTest::gtest_main)
+target_include_directories(churn_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(churn_test PRIVATE DODGE_CHURN_NODE_BIN="$<TARGET_FILE:dds-churn-node>")
+add_dependencies(churn_test dds-churn-node)
+dodge_set_warnings(churn_test)
+gtest_discover_tests(churn_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 300 LABELS "system;drill"
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")

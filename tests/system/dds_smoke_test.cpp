@@ -6,11 +6,12 @@
 //   participant that joins later gets it replayed (TRANSIENT_LOCAL while the writer lives);
 // - a Plan larger than one UDP datagram arrives whole;
 // - peers announce loopback or shared-memory locators only;
+// - the profile has no shared memory (no SHM transport, data sharing off on every endpoint);
 // - lan.xml parses and carries the same writer / reader QoS as loopback.xml.
 // Intraprocess delivery is switched off so samples leave the process's memory as between
-// daemons. Each case runs twice: as profiled (Fast DDS picks data sharing or SHM between
-// endpoints on one host) and over UDPv4 127.0.0.1 alone (SHM transport dropped from the
-// profile's QoS, data sharing off), the path daemons on different hosts would take.
+// daemons. Each case runs twice: as profiled (UDPv4 127.0.0.1 alone, the path daemons on
+// different hosts take too) and with shared memory added (an SHM transport and data sharing
+// on, what a user who opts into them gets between endpoints on one host).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -102,11 +103,10 @@ testing::AssertionResult loopbackOnly(const dds::DomainParticipantQos& qos) {
   if (qos.transport().use_builtin_transports)
     return testing::AssertionFailure() << "useBuiltinTransports: expected false, found true" << hint;
   const auto& transports = qos.transport().user_transports;
-  if (transports.size() != 2)
-    return testing::AssertionFailure() << "userTransports: expected 2 (UDPv4, SHM), found " << transports.size()
-                                       << hint;
+  if (transports.size() != 1)
+    return testing::AssertionFailure() << "userTransports: expected 1 (UDPv4, no shared memory), found "
+                                       << transports.size() << hint;
   bool udp = false;
-  bool shm = false;
   for (const auto& t : transports) {
     if (t->max_initial_peers_range() < 32)
       return testing::AssertionFailure() << "maxInitialPeersRange: expected >= 32, found "
@@ -115,11 +115,9 @@ testing::AssertionResult loopbackOnly(const dds::DomainParticipantQos& qos) {
       if (u->interfaceWhiteList != std::vector<std::string>{"127.0.0.1"})
         return testing::AssertionFailure() << "UDPv4 interfaceWhiteList: expected exactly 127.0.0.1";
       udp = true;
-    } else if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
-      shm = true;
     }
   }
-  if (!udp || !shm) return testing::AssertionFailure() << "userTransports: expected one UDPv4 and one SHM" << hint;
+  if (!udp) return testing::AssertionFailure() << "userTransports: expected one UDPv4" << hint;
   const auto& builtin = qos.wire_protocol().builtin;
   if (auto r = allLoopback(builtin.initialPeersList, "initialPeersList"); !r) return r << hint;
   if (auto r = allLoopback(builtin.metatrafficUnicastLocatorList, "metatrafficUnicastLocatorList"); !r)
@@ -166,14 +164,16 @@ class DiscoveryRecorder : public dds::DomainParticipantListener {
   std::ostringstream violations_;
 };
 
-enum class Transports { kProfile, kUdpOnly };
+enum class Transports { kProfile, kWithSharedMemory };
 
-void PrintTo(Transports t, std::ostream* out) { *out << (t == Transports::kUdpOnly ? "UDPv4 only" : "as profiled"); }
+void PrintTo(Transports t, std::ostream* out) {
+  *out << (t == Transports::kWithSharedMemory ? "with shared memory" : "as profiled");
+}
 
 // One participant with a publisher, a subscriber and the dodge types it needs; deletes all of
 // it (and so releases its ports and shared-memory segments) on destruction. With
-// Transports::kUdpOnly its endpoints also turn data sharing off, which Fast DDS otherwise
-// uses between endpoints on one host whatever the transports.
+// Transports::kWithSharedMemory its endpoints turn data sharing back on (automatic: Fast DDS
+// uses it between endpoints on one host when the type allows), which the profile turns off.
 class Node {
  public:
   Node(const dds::DomainParticipantQos& qos, Transports transports, dds::DomainParticipantListener* listener)
@@ -200,7 +200,7 @@ class Node {
     dds::DataWriterQos qos;
     if (t == nullptr || publisher_->get_datawriter_qos_from_profile(spec.writer_profile, qos) != RetCode::RETCODE_OK)
       return nullptr;
-    if (transports_ == Transports::kUdpOnly) qos.data_sharing().off();
+    if (transports_ == Transports::kWithSharedMemory) qos.data_sharing().automatic();
     return publisher_->create_datawriter(t, qos);
   }
   dds::DataReader* reader(const dodge::msg::TopicSpec& spec, dds::TypeSupport type) {
@@ -208,7 +208,7 @@ class Node {
     dds::DataReaderQos qos;
     if (t == nullptr || subscriber_->get_datareader_qos_from_profile(spec.reader_profile, qos) != RetCode::RETCODE_OK)
       return nullptr;
-    if (transports_ == Transports::kUdpOnly) qos.data_sharing().off();
+    if (transports_ == Transports::kWithSharedMemory) qos.data_sharing().automatic();
     return subscriber_->create_datareader(t, qos);
   }
 
@@ -335,15 +335,12 @@ class DdsSmoke : public testing::TestWithParam<Transports> {
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
 
     qos_ = factory->get_default_participant_qos();
-    if (GetParam() == Transports::kUdpOnly) {
-      auto& transports = qos_.transport().user_transports;
-      std::erase_if(transports, [](const auto& t) {
-        return !std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
-      });
+    if (GetParam() == Transports::kWithSharedMemory) {
+      qos_.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     }
     std::cout << "[ domain   ] " << domainId() << " (pid " << getpid() << "), transports "
-              << (GetParam() == Transports::kUdpOnly ? "UDPv4 127.0.0.1 only, no data sharing"
-                                                     : "as in the profile (SHM + UDPv4 127.0.0.1, data sharing)")
+              << (GetParam() == Transports::kWithSharedMemory ? "UDPv4 127.0.0.1 plus SHM, data sharing automatic"
+                                                              : "as in the profile (UDPv4 127.0.0.1 only, no data sharing)")
               << "\n";
   }
   void TearDown() override {
@@ -382,6 +379,7 @@ TEST_P(DdsSmoke, ChoiceReachesReaderAndLateJoiner) {
   EXPECT_EQ(wq.history().kind, dds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(wq.resource_limits().max_samples, 20000);
   EXPECT_EQ(wq.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000));
+  EXPECT_EQ(wq.data_sharing().kind(), GetParam() == Transports::kProfile ? dds::OFF : dds::AUTO);
   EXPECT_EQ(reader->get_qos().history().kind, dds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(reader->get_qos().resource_limits().max_samples, 20000);
 
@@ -448,9 +446,9 @@ TEST_P(DdsSmoke, PlanLargerThanADatagramArrivesWhole) {
   EXPECT_EQ(got, sent);
 }
 
-INSTANTIATE_TEST_SUITE_P(Transports, DdsSmoke, testing::Values(Transports::kProfile, Transports::kUdpOnly),
+INSTANTIATE_TEST_SUITE_P(Transports, DdsSmoke, testing::Values(Transports::kProfile, Transports::kWithSharedMemory),
                          [](const testing::TestParamInfo<Transports>& p) {
-                           return p.param == Transports::kProfile ? std::string("AsProfiled") : std::string("UdpOnly");
+                           return p.param == Transports::kProfile ? std::string("AsProfiled") : std::string("WithSharedMemory");
                          });
 
 // lan.xml ships the same writer and reader QoS as loopback.xml (XML cannot include a file).

@@ -73,25 +73,6 @@ class Fleet {
   Fleet(const Fleet&) = delete;
   Fleet& operator=(const Fleet&) = delete;
 
-  // Kill drills run every process on a copy of configs/dds/loopback.xml without shared memory
-  // (no SHM transport, no data sharing): in Fast DDS 2.9 a process killed while it holds a
-  // shared-memory lock makes its peers abort ("Interprocess mutex timeout ... owner died") or
-  // trip PDP.cpp's liveliness assertion. Robots on separate computers use UDP anyway.
-  void withoutSharedMemory() {
-    std::ifstream in(fs::path(DODGE_CONFIGS_DIR) / "dds" / "loopback.xml");
-    std::ostringstream text;
-    text << in.rdbuf();
-    std::string xml = text.str();
-    const auto list = xml.find("<userTransports>");
-    const std::string use = "<transport_id>dodge_shm</transport_id>";
-    const auto at = xml.find(use, list);
-    if (list != std::string::npos && at != std::string::npos) xml.erase(at, use.size());
-    const std::string qos = "<qos>";
-    const std::string off = "<qos><data_sharing><kind>OFF</kind></data_sharing>";
-    for (auto q = xml.find(qos); q != std::string::npos; q = xml.find(qos, q + off.size())) xml.replace(q, qos.size(), off);
-    env_ = {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dir_.write("loopback-udp.xml", xml).string()};
-  }
-
   std::string write(const std::string& name, const dodge::config::Mission& mission) const {
     return dir_.write(name, dodge::config::formatMission(mission)).string();
   }
@@ -397,7 +378,6 @@ struct Drill {
   // block: planning.block (0: auto).
   Drill(const std::string& name, dodge::config::ReplanParticipants who, double speed, int block = 0)
       : mission(drillMission(name, who, speed, block)) {
-    fleet.withoutSharedMemory();
     const std::string file = fleet.write(name, mission);
     monitor = &fleet.monitor(file, 50);
     for (std::size_t k = 0; k < mission.robots.size(); ++k) agents.push_back(&fleet.agent(file, mission.robots[k].id));
@@ -527,7 +507,6 @@ namespace {
 // to the build tree's tests/system/browser/, kept after the test.
 TEST(Browser, TheLiveViewShowsADrillItsDeathAndItsVerdict) {
   Fleet fleet;
-  fleet.withoutSharedMemory();
   const double speed = 100;
   const dodge::config::Mission mission = drillMission("yard-4.yaml", dodge::config::ReplanParticipants::neighbours, speed, 0);
   const std::string file = fleet.write("yard-4.yaml", mission);

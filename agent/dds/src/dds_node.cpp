@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
 #include <functional>
 #include <mutex>
 #include <string_view>
+#include <thread>
 #include <utility>
 
 #include <dodge/msg/dodgePubSubTypes.h>
@@ -70,6 +72,21 @@ std::string loopbackViolation(const dds::DomainParticipantQos& qos) {
     if (!isLoopback(loc)) return "an initial peer off loopback";
   }
   return {};
+}
+
+// The transports of a loopback-only `qos`, for the log: "UDPv4 127.0.0.1" and ", SHM" when a
+// user's profile adds shared memory.
+std::string loopbackTransports(const dds::DomainParticipantQos& qos) {
+  std::string udp;
+  bool shm = false;
+  for (const auto& t : qos.transport().user_transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      for (const auto& address : u->interfaceWhiteList) udp += (udp.empty() ? "UDPv4 " : ", ") + address;
+    } else {
+      shm = true;
+    }
+  }
+  return udp + (shm ? ", SHM" : "");
 }
 
 // --- endpoints --------------------------------------------------------------------------------
@@ -224,7 +241,24 @@ struct DdsNode::Impl {
   DdsRole role = DdsRole::robot;
   std::optional<std::uint32_t> path_robot;  // whose route path writers[route_path] writes
 
+  // The busy-robot beacon (keepBeating): the owner's latest heartbeat and when it was written.
+  std::mutex beat_mutex;
+  std::condition_variable beat_wake;
+  std::optional<msg::Heartbeat> last_beat;
+  std::chrono::steady_clock::time_point last_beat_at{};
+  bool beacon_stop = false;
+  std::atomic<std::uint64_t> beacon_beats{0};
+  std::thread beacon;
+
   ~Impl() {
+    if (beacon.joinable()) {
+      {
+        std::lock_guard lock(beat_mutex);
+        beacon_stop = true;
+      }
+      beat_wake.notify_all();
+      beacon.join();
+    }
     if (participant == nullptr) return;
     participant->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
@@ -305,7 +339,7 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
     throw DdsError("dds: " + profile.file.string() + ": expected a loopback-only participant profile (is_default_profile), found " +
                    violation + "\nhint: configs/dds/loopback.xml is the default; choose another profile file for another network");
   }
-  impl_->summary = violation.empty() ? "loopback only (UDPv4 127.0.0.1, SHM), profile " + profile.file.string()
+  impl_->summary = violation.empty() ? "loopback only (" + loopbackTransports(qos) + "), profile " + profile.file.string()
                                      : "profile " + profile.file.string() + ": " + violation;
   qos.name(name);
   impl_->participant = factory->create_participant(domain, qos);
@@ -345,7 +379,30 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
 
 DdsNode::~DdsNode() = default;
 
-void DdsNode::publish(const Heartbeat& message) { impl_->write<msg::Heartbeat>(Writer::heartbeats, message); }
+void DdsNode::publish(const Heartbeat& message) {
+  impl_->write<msg::Heartbeat>(Writer::heartbeats, message);
+  std::lock_guard lock(impl_->beat_mutex);
+  impl_->last_beat = toIdl<msg::Heartbeat>(message);
+  impl_->last_beat_at = std::chrono::steady_clock::now();
+}
+
+void DdsNode::keepBeating(std::chrono::milliseconds period, std::chrono::milliseconds limit) {
+  Impl& d = *impl_;
+  if (d.beacon.joinable() || d.writers[static_cast<std::size_t>(Writer::heartbeats)] == nullptr) return;
+  d.beacon = std::thread([&d, period, limit] {
+    std::unique_lock lock(d.beat_mutex);
+    while (!d.beat_wake.wait_for(lock, period / 2, [&] { return d.beacon_stop; })) {
+      const auto quiet = std::chrono::steady_clock::now() - d.last_beat_at;
+      if (!d.last_beat || quiet < period || quiet > limit) continue;
+      // The owner's own beat, again: peers read liveness from any heartbeat, and its content is
+      // what the owner last said. DataWriter::write is thread-safe; a lost one is replaced next time.
+      d.writers[static_cast<std::size_t>(Writer::heartbeats)]->write(&*d.last_beat);
+      d.beacon_beats.fetch_add(1, std::memory_order_relaxed);
+    }
+  });
+}
+
+std::uint64_t DdsNode::beaconBeats() const { return impl_->beacon_beats.load(std::memory_order_relaxed); }
 void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>(Writer::choices, message); }
 void DdsNode::publish(const ReplicaDigest& message) { impl_->write<msg::ReplicaDigest>(Writer::digests, message); }
 void DdsNode::publish(const Plan& message) { impl_->write<msg::Plan>(Writer::plans, message); }

@@ -92,6 +92,13 @@ class DdsNode final : public Transport {
   // nav_msgs/msg/Path (the writer is made on the first call; one robot id per node).
   void publish(const RoutePath& path);
 
+  // A robot that computes for longer than a heartbeat period (building routes, post-passes,
+  // a slow CPU) is busy, not dead: from now on a thread of this node writes the owner's latest
+  // heartbeat again whenever the owner has written none for `period`, until the owner has been
+  // quiet for `limit` (a hung daemon then falls silent and is declared dead). Call once.
+  void keepBeating(std::chrono::milliseconds period, std::chrono::milliseconds limit);
+  // Heartbeats the beacon wrote so far.
+  std::uint64_t beaconBeats() const;
   // Where the report of a failed write goes (one line, the first failure on each topic); none
   // by default. Set it before publishing, from the owner's thread.
   void setLogSink(std::function<void(std::string_view)> sink);
@@ -108,7 +115,7 @@ class DdsNode final : public Transport {
   // message when none is queued. Returns the number moved.
   std::size_t wait(std::vector<Message>& out, std::chrono::milliseconds timeout);
 
-  // One line on the transports in use, for the log: "loopback only (UDPv4 127.0.0.1, SHM)" or
+  // One line on the transports in use, for the log: "loopback only (UDPv4 127.0.0.1)" or
   // a description of a user's profile.
   const std::string& transportSummary() const;
   // Remote endpoints matched so far on the heartbeats topic (for start-up logs).
