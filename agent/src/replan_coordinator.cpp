@@ -21,12 +21,6 @@ bool holds(const std::vector<std::uint32_t>& ids, std::uint32_t id) {
 
 }  // namespace
 
-bool commitWins(const ReplanCommit& a, const ReplanCommit& b) {
-  if (a.dead_ids.size() != b.dead_ids.size()) return a.dead_ids.size() < b.dead_ids.size();
-  if (a.coordinator_id != b.coordinator_id) return a.coordinator_id < b.coordinator_id;
-  return false;
-}
-
 ReplanCoordinator::ReplanCoordinator(const config::Mission& mission, std::uint64_t mission_hash, int my_id,
                                      Transport& transport, FleetLedger& ledger, LocalRobot& local)
     : mission_(&mission),
@@ -170,6 +164,7 @@ ReplanCommit ReplanCoordinator::makeCommit(const std::vector<const ReplanAck*>& 
   commit.mission_hash = mission_hash_;
   commit.epoch = committed_epoch_ + 1;
   commit.coordinator_id = static_cast<std::uint32_t>(my_id_);
+  commit.parent = chain_.back();
   commit.dead_ids = deadIds();
   commit.execution = std::all_of(alive_acks.begin(), alive_acks.end(), [](const ReplanAck* a) { return a->planning_complete; });
   if (commit.execution) {
@@ -216,39 +211,72 @@ bool ReplanCoordinator::wellFormed(const ReplanCommit& commit) const {
   return commit.dead_progress.size() == commit.dead_ids.size();
 }
 
-void ReplanCoordinator::onCommit(const ReplanCommit& commit, Clock::time_point now) {
-  if (self_dead_ || !wellFormed(commit)) return;
-  if (holds(commit.dead_ids, static_cast<std::uint32_t>(my_id_))) {
-    declareDead({my_index_}, now, "in the fleet's commit");
+void ReplanCoordinator::hold(const ReplanCommit& commit) {
+  for (const auto& h : held_commits_) {
+    if (h == commit) return;
+  }
+  if (held_commits_.size() >= kMaxHeldCommits) {
+    log("dropped a held commit for epoch " + std::to_string(commit.epoch) + " by robot " +
+        std::to_string(commit.coordinator_id) + ": " + std::to_string(kMaxHeldCommits) + " held already");
     return;
   }
+  held_commits_.push_back(commit);
+}
+
+void ReplanCoordinator::onCommit(const ReplanCommit& commit, Clock::time_point now) {
+  if (self_dead_ || !wellFormed(commit) || commit.epoch == 0) return;
+  const auto me = static_cast<std::uint32_t>(my_id_);
   if (!local_->planningBegan()) {
     // Only a restarted process hears commits before its fleet starts: its old self is being
-    // declared dead, which it will read in a later commit.
-    held_commits_[commit.epoch] = commit;
+    // declared dead, which it reads in the commit's dead set (or in a later commit).
+    if (holds(commit.dead_ids, me)) declareDead({my_index_}, now, "in the fleet's commit");
+    else hold(commit);
     return;
   }
-  if (commit.epoch <= committed_epoch_) {
-    // Another commit for the latest epoch (two coordinators): the winner is kept everywhere.
-    if (commit.epoch == committed_epoch_ && committed_epoch_ > 0 && before_last_commit_ && commitWins(commit, last_commit_)) {
-      switchTo(commit, now);
-    }
+  const std::uint64_t digest = commitDigest(commit);
+  if (commit.epoch <= committed_epoch_ && chain_[commit.epoch] == digest) return;  // re-delivered
+  if (commit.epoch > committed_epoch_ + 1 || commit.parent != chain_[commit.epoch - 1]) {
+    // Ahead of this robot, or on a branch it does not follow: applied if its parent is applied.
+    hold(commit);
     return;
   }
-  if (commit.epoch > committed_epoch_ + 1) {
-    held_commits_[commit.epoch] = commit;
+  if (commit.epoch == committed_epoch_ + 1) {
+    applyInOrder(commit, now);
     return;
   }
-  applyInOrder(commit, now);
+  // A sibling of the commit this robot applied for that epoch: two coordinators that could not
+  // hear each other (one falsely suspected, or a partition). The winner is kept everywhere.
+  const ReplanCommit& mine = history_[commit.epoch];
+  const std::string which = "epoch " + std::to_string(commit.epoch) + ": robot " + std::to_string(commit.coordinator_id) +
+                            "'s commit (dead " + idList(commit.dead_ids) + ")";
+  if (!commitWins(commit, mine)) {
+    log(which + " loses to robot " + std::to_string(mine.coordinator_id) + "'s, which this robot follows");
+    return;
+  }
+  if (holds(commit.dead_ids, me)) {
+    log(which + " wins over robot " + std::to_string(mine.coordinator_id) + "'s and holds this robot dead");
+    declareDead({my_index_}, now, "in the commit that won its epoch");
+    return;
+  }
+  if (commit.epoch == committed_epoch_ && before_last_commit_) {
+    switchTo(commit, now);
+    return;
+  }
+  log(which + " wins, but this robot has applied epoch " + std::to_string(committed_epoch_) +
+      " since: it keeps its own branch (its cells stay covered)");
 }
 
 void ReplanCoordinator::applyInOrder(const ReplanCommit& commit, Clock::time_point now) {
   applyCommit(commit, now);
-  for (auto it = held_commits_.find(committed_epoch_ + 1); it != held_commits_.end() && !self_dead_;
-       it = held_commits_.find(committed_epoch_ + 1)) {
-    const ReplanCommit next = it->second;
+  const auto next = [&] {
+    return std::find_if(held_commits_.begin(), held_commits_.end(), [&](const ReplanCommit& h) {
+      return h.epoch == committed_epoch_ + 1 && h.parent == chain_.back();
+    });
+  };
+  for (auto it = next(); it != held_commits_.end() && !self_dead_; it = next()) {
+    const ReplanCommit c = *it;
     held_commits_.erase(it);
-    applyCommit(next, now);
+    applyCommit(c, now);
   }
 }
 
@@ -283,7 +311,10 @@ void ReplanCoordinator::applyCommit(const ReplanCommit& commit, Clock::time_poin
     return;
   }
   committed_epoch_ = commit.epoch;
-  last_commit_ = commit;
+  chain_.resize(commit.epoch);
+  chain_.push_back(commitDigest(commit));
+  history_.resize(commit.epoch);
+  history_.push_back(commit);
   acks_.clear();
   const bool taking_part = holds(commit.participant_ids, static_cast<std::uint32_t>(my_id_));
   log("epoch " + std::to_string(commit.epoch) + " committed by robot " + std::to_string(commit.coordinator_id) +

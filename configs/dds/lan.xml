@@ -55,7 +55,11 @@
          choices counting lazy ones; 20000 leaves room for re-planning epochs. KEEP_ALL drops
          silently beyond max_samples, so the limit is explicit and resource limits agree with
          it (one instance: the topics have no key). The log is replayed to late joiners only
-         while its writer lives. The 100 ms heartbeat lets a reader notice a lost sample fast.
+         while its writer lives. The writer's heartbeat lets a reader notice a lost sample; every 10 ms,
+         with the reader answering a heartbeat and the writer a NACK at once (no response
+         delay), a lost choice is repaired in about 10 ms: with 10% packet loss a 361-turn plan
+         took 17.3 s at 100 ms, 7.4 s at 20 ms, 4.2 s at 10 ms against 2.2 s without loss
+         (README "The fleet on a network").
          Data sharing is off on every endpoint: it is shared memory too. -->
     <data_writer profile_name="dodge_log_writer">
       <topic>
@@ -83,8 +87,12 @@
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>100000000</nanosec>
+          <nanosec>10000000</nanosec>
         </heartbeatPeriod>
+        <nackResponseDelay>
+          <sec>0</sec>
+          <nanosec>0</nanosec>
+        </nackResponseDelay>
       </times>
     </data_writer>
     <data_reader profile_name="dodge_log_reader">
@@ -110,6 +118,12 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatResponseDelay>
+          <sec>0</sec>
+          <nanosec>0</nanosec>
+        </heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- dodge_latest_*: state where only each writer's newest sample matters, delivered

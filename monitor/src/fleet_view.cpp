@@ -385,20 +385,55 @@ void FleetView::onCommit(const agent::ReplanCommit& message, Clock::time_point n
   }
   replans_.push_back({message, now, std::nullopt});
   events_.push_back({now, static_cast<int>(message.coordinator_id), TimelineEvent::Kind::replan_committed, message.epoch});
-  for (const int k : dead) {
-    RobotView& r = robots_[static_cast<std::size_t>(k)];
-    if (r.dead) continue;
-    r.dead = true;
-    r.declared = now;
-    events_.push_back({now, r.id, TimelineEvent::Kind::declared_dead, message.epoch});
-    r.detection_s = r.heard ? std::chrono::duration<double>(now - r.last_heard).count() : 0.0;
-    if (log_) {
-      log_("monitor: robot " + std::to_string(r.id) + " declared dead (epoch " + std::to_string(message.epoch) + ", " +
-           std::to_string(r.detection_s) + " s after its last heartbeat)");
-    }
-  }
+  followWinningBranch(now);
   notePlanChange(now);
   accepted(now);
+}
+
+void FleetView::followWinningBranch(Clock::time_point now) {
+  // From the mission's plan (parent 0), the child that wins (agent::commitWins) at each epoch,
+  // as every robot keeps it (replan.hpp, "Partitions"); the rest are superseded.
+  for (auto& r : replans_) r.superseded = true;
+  std::vector<std::uint8_t> dead(robots_.size(), 0);
+  std::vector<std::uint32_t> dead_epoch(robots_.size(), 0);
+  std::uint64_t parent = 0;
+  while (true) {
+    ReplanView* best = nullptr;
+    for (auto& r : replans_) {
+      if (r.commit.parent == parent && (best == nullptr || agent::commitWins(r.commit, best->commit))) best = &r;
+    }
+    if (best == nullptr) break;
+    best->superseded = false;
+    for (const auto id : best->commit.dead_ids) {
+      const int k = config::robotIndex(*mission_, id);
+      if (k >= 0 && dead[static_cast<std::size_t>(k)] == 0) {
+        dead[static_cast<std::size_t>(k)] = 1;
+        dead_epoch[static_cast<std::size_t>(k)] = best->commit.epoch;
+      }
+    }
+    parent = agent::commitDigest(best->commit);
+  }
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    RobotView& r = robots_[k];
+    if (dead[k] != 0 && !r.dead) {
+      r.dead = true;
+      r.declared = now;
+      events_.push_back({now, r.id, TimelineEvent::Kind::declared_dead, dead_epoch[k]});
+      r.detection_s = r.heard ? std::chrono::duration<double>(now - r.last_heard).count() : 0.0;
+      if (log_) {
+        log_("monitor: robot " + std::to_string(r.id) + " declared dead (epoch " + std::to_string(dead_epoch[k]) + ", " +
+             std::to_string(r.detection_s) + " s after its last heartbeat)");
+      }
+    } else if (dead[k] == 0 && r.dead) {
+      // Only a superseded branch (the losing side of a partition) had declared it dead.
+      r.dead = false;
+      if (log_) log_("monitor: robot " + std::to_string(r.id) + " is alive after all: the commit that declared it dead lost");
+    }
+  }
+}
+
+int FleetView::multiplyDrivenMiniCells() const {
+  return static_cast<int>(std::count_if(drive_counts_.begin(), drive_counts_.end(), [](std::uint8_t c) { return c >= 2; }));
 }
 
 

@@ -79,6 +79,10 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
   j["covered_mini_cells"] = view.coveredMiniCells();
   j["coverage_fraction"] = view.coverageFraction();
   j["complete"] = view.complete();
+  // Double coverage: mini-cells more than one robot drove (re-plans, a partition's two sides).
+  const double mini_m2 = view.mission().grid.geometry().resolution * view.mission().grid.geometry().resolution;
+  j["double_covered_mini_cells"] = view.multiplyDrivenMiniCells();
+  j["double_covered_m2"] = view.multiplyDrivenMiniCells() * mini_m2;
   j["all_finished"] = view.allFinished();
   j["overlap"] = view.overlap();
   j["ratio"] = view.ratio();
@@ -95,6 +99,7 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
                   {"planned_ratio", verdict.planned_ratio},
                   {"final_ratio", verdict.final_ratio},
                   {"overlap", verdict.overlap},
+                  {"double_covered_mini_cells", verdict.double_covered_mini_cells},
                   {"deaths", deaths}};
   const auto origin = view.firstAccepted().value_or(now);
   const auto since = [&](Clock::time_point t) { return std::chrono::duration<double>(t - origin).count(); };
@@ -117,6 +122,8 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
                             {"kind", r.commit.execution ? "execution" : "planning"},
                             {"dead", r.commit.dead_ids},
                             {"participants", r.commit.participant_ids},
+                            {"superseded", r.superseded},
+                            {"dead_progress", r.commit.dead_progress},
                             {"replan_s", r.replan_s ? nlohmann::json(*r.replan_s) : nlohmann::json(nullptr)}});
   }
   return j;

@@ -66,6 +66,7 @@ Verdict verdictOf(const FleetView& view) {
     longest = std::max<std::size_t>(longest, r.driven_before + (r.dead ? r.covered : r.plan.route.size()));
     v.final_assignment.subareas.push_back(std::move(subarea));
   }
+  v.double_covered_mini_cells = view.multiplyDrivenMiniCells();
   v.overlap = plan::computeMetrics(grid, v.final_assignment).overlap_cells;
   const double ideal = view.robots().empty() ? 0.0 : static_cast<double>(v.coverable_mini_cells) / static_cast<double>(view.robots().size());
   v.final_ratio = all_planned && ideal > 0.0 ? static_cast<double>(longest) / ideal : 0.0;
@@ -77,6 +78,7 @@ Verdict verdictOf(const FleetView& view) {
     d.id = r.id;
     d.at_s = first ? std::chrono::duration<double>(r.declared - *first).count() : 0.0;
     for (const ReplanView& replan : view.replans()) {
+      if (replan.superseded) continue;
       if (std::find(replan.commit.dead_ids.begin(), replan.commit.dead_ids.end(), static_cast<std::uint32_t>(r.id)) ==
           replan.commit.dead_ids.end())
         continue;
@@ -111,7 +113,8 @@ Verdict verdictOf(const FleetView& view) {
 
 std::string verdictLine(const Verdict& v) {
   return v.words + ", planned ratio " + format("%.3f", v.planned_ratio) + ", final ratio " + format("%.3f", v.final_ratio) +
-         ", overlap " + std::to_string(v.overlap) + " cells";
+         ", overlap " + std::to_string(v.overlap) + " cells" +
+         (v.double_covered_mini_cells > 0 ? ", driven twice " + std::to_string(v.double_covered_mini_cells) + " mini-cells" : "");
 }
 
 }  // namespace dodge::monitor

@@ -70,3 +70,18 @@ dodge_set_warnings(churn_test)
 gtest_discover_tests(churn_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 LABELS "system;drill"
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
+
+# The fleet on a simulated network (deploy/netfleet.sh: network namespaces, the LAN profile,
+# loss, a cut link, a split). Needs root; one at a time (RESOURCE_LOCK), as each runs 9 processes.
+add_executable(netfleet_test netfleet_test.cpp)
+target_link_libraries(netfleet_test PRIVATE GTest::gtest GTest::gtest_main)
+target_include_directories(netfleet_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(netfleet_test PRIVATE
+  DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+  DODGE_NETFLEET_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/netfleet.sh"
+  DODGE_LAUNCH_LOCAL_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/launch-local.sh")
+add_dependencies(netfleet_test dodge-agent dodge-monitor dodge)
+dodge_set_warnings(netfleet_test)
+gtest_discover_tests(netfleet_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 240 LABELS "system;drill" RESOURCE_LOCK netfleet
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile};DODGE_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -60,7 +60,8 @@ ReplanAck ack() {
 }
 ReplanCommit commit() {
   return {.mission_hash = 0x4343ULL, .epoch = 3, .coordinator_id = 1, .dead_ids = {3, 8}, .participant_ids = {1, 2, 5},
-          .execution = true, .keep_turns = 31, .cuts = {7, 0, 12}, .dead_progress = {4, 9}};
+          .execution = true, .keep_turns = 31, .cuts = {7, 0, 12}, .dead_progress = {4, 9},
+                          .parent = 0x1234567890abcdefULL};
 }
 
 // `message` through the generated type and its CDR bytes, and back.

@@ -335,10 +335,13 @@ TEST(ReplanCoordinator, ARobotNamedDeadStopsForGoodAndIgnoresWhatFollows) {
 
 TEST(ReplanCoordinator, ACommitAheadIsHeldUntilTheOneBeforeIt) {
   Party p(3);
-  p.coordinator.onCommit(p.commit(1, {1, 4}, {2, 3}, 2), p.now);
+  const ReplanCommit first = p.commit(1, {4}, {1, 2, 3});
+  ReplanCommit second = p.commit(1, {1, 4}, {2, 3}, 2);
+  second.parent = commitDigest(first);
+  p.coordinator.onCommit(second, p.now);
   EXPECT_EQ(p.coordinator.committedEpoch(), 0U);
   EXPECT_TRUE(p.local.started_.empty());
-  p.coordinator.onCommit(p.commit(1, {4}, {1, 2, 3}), p.now);
+  p.coordinator.onCommit(first, p.now);
   EXPECT_EQ(p.coordinator.committedEpoch(), 2U);
   ASSERT_EQ(p.local.started_.size(), 2U);
   EXPECT_EQ(p.local.started_[1].ids, (std::vector<int>{2, 3}));
@@ -347,12 +350,15 @@ TEST(ReplanCoordinator, ACommitAheadIsHeldUntilTheOneBeforeIt) {
 TEST(ReplanCoordinator, CommitsBeforePlanningBeganAreHeld) {
   Party p(3);
   p.local.began_ = false;  // a restarted process, still joining
-  p.coordinator.onCommit(p.commit(1, {1, 4}, {2, 3}, 2), p.now);
-  p.coordinator.onCommit(p.commit(1, {4}, {1, 2, 3}), p.now);
+  const ReplanCommit first = p.commit(1, {4}, {1, 2, 3});
+  ReplanCommit second = p.commit(1, {1, 4}, {2, 3}, 2);
+  second.parent = commitDigest(first);
+  p.coordinator.onCommit(second, p.now);
+  p.coordinator.onCommit(first, p.now);
   EXPECT_EQ(p.coordinator.committedEpoch(), 0U);
   EXPECT_TRUE(p.local.started_.empty());
   p.local.began_ = true;
-  p.coordinator.onCommit(p.commit(1, {4}, {1, 2, 3}), p.now);
+  p.coordinator.onCommit(first, p.now);
   EXPECT_EQ(p.coordinator.committedEpoch(), 2U) << "the held epoch 2 follows epoch 1";
   // A commit that names it dead reaches it even while it joins.
   Party q(3);
@@ -457,6 +463,57 @@ TEST(ReplanCoordinator, WithNeighboursOnlyTheDeadRobotsNeighboursReplanAndTheOth
   EXPECT_TRUE(q.local.driving_) << "a robot not taking part drives on";
   EXPECT_FALSE(q.coordinator.stopped());
   EXPECT_EQ(q.local.started_.at(0).ids, (std::vector<int>{2, 3}));
+}
+
+// A partition into {1, 2} and {3, 4}: each half declares the other dead and commits epoch 1 on
+// its own. When they hear each other again, the commit that wins ({1, 2}'s: equal dead sets,
+// lower coordinator) is kept everywhere: its half ignores the loser's commits, even those that
+// name it dead, and the losing half stops.
+TEST(ReplanCoordinator, AfterAPartitionHealsTheLosingHalfStopsAndTheWinningHalfIgnoresTheLosersCommits) {
+  Party winner(2);
+  const ReplanCommit a = winner.commit(1, {3, 4}, {1, 2});
+  const ReplanCommit b = winner.commit(3, {1, 2}, {3, 4});
+  ReplanCommit b2 = winner.commit(3, {1, 2, 4}, {3}, 2);  // the losing half lost robot 4 meanwhile
+  b2.parent = commitDigest(b);
+  winner.coordinator.onCommit(a, winner.now);
+  winner.coordinator.onCommit(b2, winner.now);
+  winner.coordinator.onCommit(b, winner.now);
+  EXPECT_FALSE(winner.coordinator.selfDead());
+  EXPECT_FALSE(winner.local.gone_);
+  EXPECT_EQ(winner.coordinator.committedEpoch(), 1U);
+  EXPECT_EQ(winner.local.started_.size(), 1U) << "the losing branch changes nothing";
+  EXPECT_EQ(winner.local.problem_.ids, (std::vector<int>{1, 2}));
+
+  Party loser(4);
+  loser.coordinator.onCommit(b, loser.now);
+  EXPECT_FALSE(loser.coordinator.selfDead());
+  loser.coordinator.onCommit(a, loser.now);
+  EXPECT_TRUE(loser.coordinator.selfDead());
+  EXPECT_TRUE(loser.local.gone_);
+}
+
+// The winning half lost a robot during the partition too: its epoch 2 follows its epoch 1, so a
+// robot of the losing half that hears epoch 2 first holds it and stops on epoch 1.
+TEST(ReplanCoordinator, ACommitOfAnotherBranchIsHeldUntilItsParentIsJudged) {
+  Party loser(3);
+  const ReplanCommit a = loser.commit(1, {3, 4}, {1, 2});
+  ReplanCommit a2 = loser.commit(1, {2, 3, 4}, {1}, 2);
+  a2.parent = commitDigest(a);
+  const ReplanCommit b = loser.commit(3, {1, 2}, {3, 4});
+  loser.coordinator.onCommit(b, loser.now);
+  loser.coordinator.onCommit(a2, loser.now);
+  EXPECT_FALSE(loser.coordinator.selfDead()) << "epoch 2 of a branch this robot does not follow";
+  EXPECT_EQ(loser.coordinator.committedEpoch(), 1U);
+  loser.coordinator.onCommit(a, loser.now);
+  EXPECT_TRUE(loser.coordinator.selfDead());
+
+  Party winner(2);
+  winner.coordinator.onCommit(a, winner.now);
+  winner.coordinator.onCommit(b, winner.now);
+  EXPECT_FALSE(winner.coordinator.selfDead());
+  // A commit whose parent is another commit of its epoch's branch is the one applied next.
+  winner.coordinator.onCommit(a2, winner.now);
+  EXPECT_TRUE(winner.coordinator.selfDead()) << "robot 2 is in epoch 2's dead set";
 }
 
 }  // namespace

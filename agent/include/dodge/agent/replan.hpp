@@ -43,9 +43,23 @@
 //     Freed cells that no participant can reach through freed cells are joined to one by the
 //     shortest path through other free cells; those cells are covered twice.
 //
-// Conflicts. Two commits for one epoch can only come from two coordinators, the lower one
-// falsely suspected by the higher; the commit with the smaller dead set wins (then the lower
-// coordinator id), and a robot that had followed the other switches to it. A robot that was not
+// Conflicts. Two commits for one epoch can only come from two coordinators that could not hear
+// each other (the lower one falsely suspected by the higher, or the two sides of a partition);
+// the commit with the smaller dead set wins (then the lower coordinator id), and a robot that had
+// followed the other switches to it.
+//
+// Partitions. Each commit names its parent (commitDigest of the commit of the epoch before; 0
+// for epoch 1), so commits form a tree and every robot, and the monitor, follows the same
+// branch: from the root, the winning child at each epoch. A robot applies a commit only when its
+// parent is the last commit it applied; one on a branch it does not follow is held, and never
+// stops it. When a cut-off robot or a split fleet hears the others again, the sides compare
+// their commits for the epoch where they diverged: the winning side ignores the loser's commits
+// (even those that name it dead) and goes on; a robot of the losing side, which the winner's
+// commit names dead, stops for good (exit 4). Nothing is lost: the winner re-planned the losing
+// side's uncovered cells as of its last progress; what the losing side drove meanwhile is driven
+// again (the monitor reports it as double coverage). A robot that hears a winning sibling only
+// after it applied a later epoch of its own branch, and is not in the winner's dead set, keeps
+// its branch (it logs it): it never stops unless a winning commit names it. A robot that was not
 // running itself (stopped, starved of CPU) gives its peers a fresh timeout before judging them silent,
 // so that it does not declare the whole fleet dead on stale news. A falsely suspected
 // robot that comes back stops as soon as it reads a dead set holding it. What it covered after

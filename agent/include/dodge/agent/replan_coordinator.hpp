@@ -61,10 +61,6 @@ class LocalRobot {
   LocalRobot& operator=(const LocalRobot&) = default;
 };
 
-// Of two commits for one epoch, the one every robot keeps: the smaller dead set (more robots
-// kept), then the lower coordinator (replan.hpp, "Conflicts").
-bool commitWins(const ReplanCommit& a, const ReplanCommit& b);
-
 class ReplanCoordinator {
  public:
   // `mission`, `transport`, `ledger` and `local` must outlive the coordinator. `my_id` must be a
@@ -118,6 +114,7 @@ class ReplanCoordinator {
   bool wellFormed(const ReplanCommit& commit) const;
   // Applies the commit that follows committed_epoch_, then the held ones that follow it.
   void applyInOrder(const ReplanCommit& commit, Clock::time_point now);
+  void hold(const ReplanCommit& commit);
   struct BeforeCommit;
   // Applies `commit` to the current state, or to `before` (a switch of commits, rolled back).
   void applyCommit(const ReplanCommit& commit, Clock::time_point now, std::optional<BeforeCommit> before = std::nullopt);
@@ -139,8 +136,14 @@ class ReplanCoordinator {
   bool self_dead_ = false;
   std::vector<int> acked_dead_;                         // D of this robot's latest ack
   std::map<std::uint32_t, ReplanAck> acks_;             // by robot id: the latest ack for committed_epoch_ + 1
-  std::map<std::uint32_t, ReplanCommit> held_commits_;  // later than committed_epoch_ + 1, or before planning began
-  ReplanCommit last_commit_;
+  // Commits not applied yet: later than committed_epoch_ + 1, on a branch this robot does not
+  // follow, or heard before planning began. Bounded: a branch is a handful of epochs.
+  static constexpr std::size_t kMaxHeldCommits = 256;
+  std::vector<ReplanCommit> held_commits_;
+  // The applied commits by epoch (history_[0] and chain_[0]: the mission's plan) and their
+  // digests (chain_[0] = 0): a commit is applied when its parent is chain_'s last digest.
+  std::vector<ReplanCommit> history_ = std::vector<ReplanCommit>(1);
+  std::vector<std::uint64_t> chain_ = std::vector<std::uint64_t>(1, 0);
   // For a commit that loses to another for the same epoch: the state before it.
   struct BeforeCommit {
     FleetLedger ledger;

@@ -101,6 +101,9 @@ struct ReplanView {
   Clock::time_point committed{};
   // From the commit to the last participant's new plan; nullopt until all have come.
   std::optional<double> replan_s;
+  // Not on the winning branch of commits: a coordinator that could not hear the others (the
+  // losing side of a partition) committed it, and the fleet follows another.
+  bool superseded = false;
 };
 
 class FleetView {
@@ -140,6 +143,9 @@ class FleetView {
   bool complete() const { return covered_mini_cells_ == coverableMiniCells(); }
   // How many robots drove mini-cell `m` along their current routes (0 outside the grid).
   int driveCount(map::MiniCell m) const;
+  // Mini-cells driven by two robots or more (a re-plan after a death, a partition's two sides):
+  // the fleet's double coverage.
+  int multiplyDrivenMiniCells() const;
   // The index of the robot that drove mini-cell `m` first, on any of its routes; -1 for none.
   int firstDriver(map::MiniCell m) const;
   // Every robot has said it is done, or has driven its whole route.
@@ -172,6 +178,8 @@ class FleetView {
   std::string planProblem(const agent::Plan& plan, int index) const;
   std::string progressProblem(const agent::Progress& progress, const RobotView& robot) const;
   void notePlanChange(Clock::time_point now);
+  // Robots' dead flags and replans_' superseded flags from the winning branch of commits.
+  void followWinningBranch(Clock::time_point now);
   // Adds (+1) or removes (-1) route[from .. to) of `robot` in the drive counts.
   void drive(const RobotView& robot, std::uint32_t from, std::uint32_t to, int delta);
   std::size_t miniIndex(agent::MiniCell m) const;

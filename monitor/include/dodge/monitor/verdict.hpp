@@ -39,6 +39,7 @@ struct Verdict {
   double planned_ratio = 0.0;  // 0 until every robot has planned
   double final_ratio = 0.0;    // 0 until every robot has planned
   int overlap = 0;             // cells, of the final assignment
+  int double_covered_mini_cells = 0;  // driven by more than one robot (FleetView::multiplyDrivenMiniCells)
   std::vector<Death> deaths;
   std::string words;
   plan::Partition final_assignment;  // per robot of the mission, in its order

@@ -130,6 +130,7 @@ void forEachField(M& m, D& d, F&& field) {
   field(m.keep_turns, d.keep_turns());
   field(m.cuts, d.cuts());
   field(m.dead_progress, d.dead_progress());
+  field(m.parent, d.parent());
 }
 
 namespace detail {

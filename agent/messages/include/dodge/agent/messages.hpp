@@ -127,8 +127,20 @@ struct ReplanCommit {
   std::uint32_t keep_turns = 0;
   std::vector<std::uint32_t> cuts;
   std::vector<std::uint32_t> dead_progress;
+  // commitDigest of the commit this one follows (of epoch - 1); 0 for epoch 1. Commits form a
+  // tree: two coordinators that could not hear each other (a partition) commit siblings, and
+  // their later commits follow their own branches (replan.hpp, "Partitions").
+  std::uint64_t parent = 0;
   friend bool operator==(const ReplanCommit&, const ReplanCommit&) = default;
 };
+
+// A digest of every field of `commit` (FNV-1a over them in order), never 0: what a later
+// commit names as its parent.
+std::uint64_t commitDigest(const ReplanCommit& commit);
+
+// Of two commits for one epoch, the one every robot (and the monitor) keeps: the smaller dead
+// set (more robots kept), then the lower coordinator (replan.hpp, "Conflicts", "Partitions").
+bool commitWins(const ReplanCommit& a, const ReplanCommit& b);
 
 // Any message a robot receives, as queued by a transport for the robot's one thread.
 using Message = std::variant<Heartbeat, NodeChoice, ReplicaDigest, Plan, Progress, ReplanAck, ReplanCommit>;
