@@ -1,5 +1,6 @@
 add_subdirectory(messages)
 add_subdirectory(dds)
+add_subdirectory(security)
 
 # The daemon's protocol state machine and the choice policies it plans with. No DDS in here:
 # the DDS adaptor (dds/) implements dodge::agent::Transport for it.

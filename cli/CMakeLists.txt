@@ -6,12 +6,13 @@ add_library(dodge_cli
   src/planner_options.cpp
   src/plan_command.cpp
   src/scenario.cpp
+  src/security_command.cpp
   src/terrain_command.cpp
   src/train_command.cpp
 )
 add_library(dodge::cli ALIAS dodge_cli)
 target_include_directories(dodge_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dodge_cli PUBLIC dodge::core PRIVATE dodge::config dodge::io dodge::planners dodge::train dodge::bench_suite)
+target_link_libraries(dodge_cli PUBLIC dodge::core PRIVATE dodge::config dodge::io dodge::security dodge::planners dodge::train dodge::bench_suite)
 dodge_set_warnings(dodge_cli)
 
 add_executable(dodge main.cpp)

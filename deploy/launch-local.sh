@@ -4,7 +4,7 @@
 # Stops and reaps every process it started and removes the Fast DDS shared-memory files nobody
 # uses any more when it ends, however it ends (mission over, Ctrl-C, error).
 #
-#   deploy/launch-local.sh N [--mission FILE] [--domain D] [--out DIR] [--speed X] [--http PORT]
+#   deploy/launch-local.sh N [--mission FILE] [--domain D] [--out DIR] [--speed X] [--http PORT] [--secure]
 #
 # Without --mission: configs/missions/yard-4.yaml for N = 4 (the yard map embedded in dodge),
 # otherwise that mission with N robots at seeded starts (dodge mission --robots N); with
@@ -12,17 +12,18 @@
 # routes go to DIR (default out/fleet): agent-K.log, route-K.csv, monitor.log, report.json,
 # report.svg. Binaries come from build/release (DODGE_BUILD_DIR to change); build them first,
 # as deploy/run.sh does. --http PORT also serves the monitor's live view on
-# http://127.0.0.1:PORT/ (a browser on this machine). Exits with the monitor's status: 0 when
-# every free cell was covered.
+# http://127.0.0.1:PORT/ (a browser on this machine). --secure turns DDS Security on with the
+# files in DIR/security (made by `dodge security init` when absent). Exits with the monitor's
+# status: 0 when every free cell was covered.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DODGE_BUILD_DIR:-$root/build/release}"
 
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 1 ]] || usage
 robots="$1"; shift
 [[ "$robots" =~ ^[0-9]+$ && "$robots" -ge 1 && "$robots" -le 20 ]] || { echo "launch-local: N: expected 1..20 robots, found '$robots'" >&2; exit 2; }
-mission="" domain=0 out="$root/out/fleet" speed="" http=()
+mission="" domain=0 out="$root/out/fleet" speed="" http=() secure=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --mission) mission="$2"; shift 2 ;;
@@ -30,6 +31,7 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --speed) speed="$2"; shift 2 ;;
     --http) http=(--http "127.0.0.1:$2"); shift 2 ;;
+    --secure) secure=1; shift ;;
     -h|--help) usage ;;
     *) echo "launch-local: unknown option '$1'" >&2; usage ;;
   esac
@@ -49,6 +51,10 @@ if [[ -z "$mission" && "$robots" -ne 4 ]]; then args+=(--robots "$robots"); fi
 if [[ -n "$speed" ]]; then args+=(--speed "$speed"); fi
 "$dodge" mission "${args[@]}"
 mission="$out/mission.yaml"
+if [[ $secure -eq 1 ]]; then
+  [[ -e "$out/security/ca.pem" ]] || "$dodge" security init --mission "$mission" --out "$out/security" >/dev/null
+  "$dodge" mission --base "$mission" --security "$out/security" --out "$out/mission.yaml"
+fi
 ids="$(sed -nE 's/^  - \{id: ([0-9]+),.*/\1/p' "$mission")"
 count="$(wc -w <<<"$ids")"
 if [[ "$count" -ne "$robots" ]]; then

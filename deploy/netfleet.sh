@@ -10,7 +10,7 @@
 #
 #   deploy/netfleet.sh N [--mission FILE] [--out DIR] [--speed X] [--timeout S]
 #                        [--loss PCT] [--cut ID:AT:FOR] [--split AT:FOR] [--kill ID:AT]
-#                        [--profile FILE] [--domain D]
+#                        [--profile FILE] [--domain D] [--secure]
 #
 # Faults (nftables inside the namespaces; times in seconds after the daemons start):
 #   --loss PCT      every packet that reaches a robot's namespace is dropped with probability
@@ -22,18 +22,19 @@
 #                   and the rest) that cannot hear each other from AT for FOR seconds, then
 #                   heal; the monitor (a ground station) hears both halves throughout
 #   --kill ID:AT    SIGKILL robot ID at AT (repeatable)
-# --cut and --split may be repeated. Logs, routes and the monitor's report.json / report.svg go
+# --secure turns DDS Security on with the files in DIR/security (made by `dodge security init`
+# when absent). --cut and --split may be repeated. Logs, routes and the monitor's report.json / report.svg go
 # to DIR (default out/netfleet); DIR/netfleet.log has what the harness did and when. Exits with
 # the monitor's status (0: every reachable free cell covered).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DODGE_BUILD_DIR:-$root/build/release}"
 
-usage() { sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 1 ]] || usage
 robots="$1"; shift
 [[ "$robots" =~ ^[0-9]+$ && "$robots" -ge 1 && "$robots" -le 20 ]] || { echo "netfleet: N: expected 1..20 robots, found '$robots'" >&2; exit 2; }
-mission="" out="$root/out/netfleet" speed="" timeout_s=180 loss="" profile="$root/configs/dds/lan.xml" domain=0
+mission="" out="$root/out/netfleet" speed="" timeout_s=180 loss="" profile="$root/configs/dds/lan.xml" domain=0 secure=0
 cuts=() splits=() kills=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -47,6 +48,7 @@ while [[ $# -gt 0 ]]; do
     --kill) kills+=("$2"); shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
+    --secure) secure=1; shift ;;
     -h|--help) usage ;;
     *) echo "netfleet: unknown option '$1'" >&2; usage ;;
   esac
@@ -122,6 +124,10 @@ if [[ -z "$mission" && "$robots" -ne 8 ]]; then args+=(--robots "$robots"); fi
 if [[ -n "$speed" ]]; then args+=(--speed "$speed"); fi
 "$dodge" mission "${args[@]}"
 mission="$out/mission.yaml"
+if [[ $secure -eq 1 ]]; then
+  [[ -e "$out/security/ca.pem" ]] || "$dodge" security init --mission "$mission" --out "$out/security" >/dev/null
+  "$dodge" mission --base "$mission" --security "$out/security" --out "$mission"
+fi
 ids=($(sed -nE 's/^  - \{id: ([0-9]+),.*/\1/p' "$mission"))
 if [[ "${#ids[@]}" -ne "$robots" ]]; then
   echo "netfleet: N: expected the mission's number of robots (${#ids[@]}), found $robots" >&2

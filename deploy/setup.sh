@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  iproute2 procps nftables openssl
+  iproute2 procps nftables openssl libssl-dev
   libcpp-httplib-dev chromium python3
 )
 

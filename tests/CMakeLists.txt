@@ -37,6 +37,7 @@ dodge_add_gtest(replan_coordinator_test SOURCES unit/agent/replan_coordinator_te
 dodge_add_gtest(daemon_test SOURCES unit/agent/daemon_test.cpp LIBS dodge::agent_daemon dodge::monitor_app)
 dodge_add_gtest(reason_counter_test SOURCES unit/agent/reason_counter_test.cpp LIBS dodge::messages)
 dodge_add_gtest(idl_mapping_test SOURCES unit/agent/idl_mapping_test.cpp LIBS dodge::dds dodge::msgs)
+dodge_add_gtest(fleet_security_test SOURCES unit/agent/fleet_security_test.cpp LIBS dodge::security)
 dodge_add_gtest(fleet_view_test SOURCES unit/monitor/fleet_view_test.cpp LIBS dodge::monitor_core)
 # The browser view's server, with cpp-httplib's client on the other end.
 dodge_add_gtest(http_view_test SOURCES unit/monitor/http_view_test.cpp LIBS dodge::monitor_app PkgConfig::DODGE_HTTPLIB)

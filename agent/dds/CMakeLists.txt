@@ -8,7 +8,7 @@ add_library(dodge::dds ALIAS dodge_dds)
 target_include_directories(dodge_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # idl_mapping.hpp includes the generated types: whoever includes it links dodge::msgs too.
 # dodge::core for DdsError's base (dodge/core/error.hpp).
-target_link_libraries(dodge_dds PUBLIC dodge::messages dodge::core PRIVATE dodge::msgs)
+target_link_libraries(dodge_dds PUBLIC dodge::messages dodge::core dodge::security PRIVATE dodge::msgs)
 # Where defaultLoopbackProfile() looks when the binary is not installed.
 target_compile_definitions(dodge_dds PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 dodge_set_warnings(dodge_dds)

@@ -99,7 +99,8 @@ class AgentRun {
         loaded_(loadChecked(mission_, options.id)),
         me_("robot " + std::to_string(options.id) + ": "),
         node_(options.domain, "dodge-agent " + std::to_string(options.id), DdsRole::robot,
-              selectDdsProfile(options.dds_profile, defaultLoopbackProfile())),
+              selectDdsProfile(options.dds_profile, defaultLoopbackProfile()),
+              ddsSecurity(mission_.security_dir, robotIdentity(static_cast<std::uint32_t>(options.id)))),
         incarnation_(newIncarnation()),
         robot_(mission_, hash_, options.id, incarnation_,
                std::make_unique<PolicyChooser>(loaded_, missionReplica(mission_, loaded_->config.envConfig(false)),
@@ -145,6 +146,7 @@ class AgentRun {
         return startTimedOut(now);
       }
       if (finished_at_ && robot_.fleetSettled(now)) return fleetDone();
+      logRefusals(now, false);
     }
   }
 
@@ -169,7 +171,19 @@ class AgentRun {
     return index;
   }
 
+  // What security refused, when it has changed: at most once a second, and at the end (`last`).
+  void logRefusals(Clock::time_point now, bool last) {
+    if (!mission_.security_dir || (!last && now - refusals_logged_at_ < std::chrono::seconds(1))) return;
+    const SecurityRefusals r = node_.securityRefusals();
+    if (!last && r.participants == refused_.participants && r.messages == refused_.messages) return;
+    refused_ = r;
+    refusals_logged_at_ = now;
+    log_.line(me_ + "security refused " + std::to_string(r.participants) + " participants (authentication failed) and " +
+              r.messages_by_topic + " messages that spoke for another robot");
+  }
+
   int stopBySignal(int sig) {
+    logRefusals(Clock::now(), true);
     node_.flush(kFlushTimeout);
     robot_.leave(Clock::now());
     log_.line(me_ + "stopped by signal " + std::to_string(sig) + " while " + std::string(toString(robot_.phase())) +
@@ -181,6 +195,13 @@ class AgentRun {
   // exit status when the run ends here.
   std::optional<int> onPhaseChange(Clock::time_point now) {
     phase_ = robot_.phase();
+    if (phase_ == RobotPhase::planning && !logged_matching_) {
+      // Heard (heartbeats) is not matched: on a lossy network the choices endpoints of some peers
+      // may still be in discovery, and their first choices wait for it.
+      logged_matching_ = true;
+      log_.line(me_ + "planning with the choices of " + std::to_string(node_.matchedChoiceWriters() - 1) + " of " +
+                std::to_string(mission_.robots.size() - 1) + " peers matched");
+    }
     if (robot_.executor() != nullptr && route_epoch_ != robot_.executor()->plan().epoch) writeRoute();
     if (phase_ != RobotPhase::finished) finished_at_.reset();
     if (phase_ == RobotPhase::dead) {
@@ -236,6 +257,7 @@ class AgentRun {
   int startTimedOut(Clock::time_point now) {
     node_.flush(kFlushTimeout);
     robot_.leave(now);
+    logRefusals(now, true);
     log_.line(me_ + "not every robot heard within " + std::to_string(mission_.timing.start_timeout_s) +
               " s (timing.start_timeout_s); missing: " + idList(robot_.protocol().unheardRobots()) +
               "; dropped messages: " + robot_.protocol().rejections().summary());
@@ -246,6 +268,7 @@ class AgentRun {
     // The last progress must reach the monitor before this robot says it leaves.
     if (!node_.flush(kFlushTimeout)) log_.line(me_ + "some readers did not acknowledge the last messages in time");
     robot_.leave(Clock::now());
+    logRefusals(Clock::now(), true);
     log_.line(me_ + "fleet done; leaving");
     return exit_status::kOk;
   }
@@ -263,6 +286,9 @@ class AgentRun {
   std::vector<Message> inbox_;
   std::optional<Clock::time_point> finished_at_;
   std::optional<std::uint32_t> route_epoch_;  // of the route last written
+  bool logged_matching_ = false;
+  SecurityRefusals refused_;  // as last logged
+  Clock::time_point refusals_logged_at_{};
 };
 
 }  // namespace

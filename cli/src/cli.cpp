@@ -22,6 +22,7 @@ constexpr const char* kUsage =
     "  terrain   generate an outdoor-like terrain and write it as a map\n"
     "  mission   write a mission file for dodge-agent from another (robots, starts, speed)\n"
     "  train     train the DODGE policy (REINFORCE, curriculum, checkpoints)\n"
+    "  security  make the fleet's DDS Security files (CA, identities, governance, permissions)\n"
     "  bench     reproduce the paper's experiments (table1, extension, ablation) for every planner\n"
     "  help      this text\n"
     "\n"
@@ -58,6 +59,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (command == "mission") return detail::missionCommand(rest, out, err);
     if (command == "train") return detail::trainCommand(rest, out, err);
     if (command == "bench") return detail::benchCommand(rest, out, err);
+    if (command == "security") return detail::securityCommand(rest, out, err);
     err << "dodge: unknown command '" << command << "'\n\n" << kUsage;
     return exit_status::kUsage;
   } catch (const Error& e) {

@@ -12,6 +12,7 @@ int planCommand(const std::vector<std::string>& args, std::ostream& out, std::os
 int trainCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int missionCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int benchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int securityCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int terrainCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // "1h02m03s": for progress lines and ETAs.

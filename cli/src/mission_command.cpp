@@ -1,5 +1,6 @@
 // dodge mission: write a mission file derived from another one (more or fewer robots with
 // seeded starts, another driving speed), e.g. for deploy/launch-local.sh N.
+#include <filesystem>
 #include <ostream>
 
 #include "commands.hpp"
@@ -16,7 +17,7 @@ namespace {
 
 constexpr const char* kMissionHelp =
     "usage: dodge mission --base FILE [--robots N] [--seed S] [--speed X] [--tool-width M]\n"
-    "                     [--robot-radius M] [--out FILE]\n"
+    "                     [--robot-radius M] [--security DIR | --no-security] [--out FILE]\n"
     "\n"
     "Writes a mission that keeps the base mission's map, policy and options, with every option\n"
     "spelled out and paths made absolute (so the file can be copied to each robot).\n"
@@ -30,14 +31,16 @@ constexpr const char* kMissionHelp =
     "  --tool-width M robot.tool_width_m: the map is resampled to mini-cells M metres wide;\n"
     "                 the base's starts move to the cells holding their poses\n"
     "  --robot-radius M  robot.radius_m: obstacles inflated by M metres first\n"
+    "  --security DIR security.dir: DDS Security on with the files `dodge security init` wrote\n"
+    "  --no-security  drop the base's security section\n"
     "  --out FILE     where to write it (default: standard output)\n"
     "  --help         this text\n";
 
 }  // namespace
 
 int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& /*err*/) {
-  const Args args("dodge mission", argv, {"--base", "--robots", "--seed", "--speed", "--tool-width", "--robot-radius", "--out"},
-                  {"--help"});
+  const Args args("dodge mission", argv, {"--base", "--robots", "--seed", "--speed", "--tool-width", "--robot-radius", "--security", "--out"},
+                  {"--help", "--no-security"});
   if (args.has("--help")) {
     out << kMissionHelp;
     return 0;
@@ -59,6 +62,11 @@ int missionCommand(const std::vector<std::string>& argv, std::ostream& out, std:
     for (int k = 0; k < robots; ++k) mission.robots.push_back({k, mission.grid.cell(starts[static_cast<std::size_t>(k)])});
   }
   mission.execution.speed_cells_per_s = args.positive("--speed", mission.execution.speed_cells_per_s);
+  if (args.value("--security") && args.has("--no-security")) {
+    throw UsageError("dodge mission: --security: expected it or --no-security, found both");
+  }
+  if (const auto dir = args.value("--security")) mission.security_dir = std::filesystem::absolute(*dir);
+  if (args.has("--no-security")) mission.security_dir.reset();
   const std::string text = "# dodge mission --base " + *base + "\n" + config::formatMission(mission);
   if (const auto path = args.value("--out")) {
     io::writeTextFile(*path, text);

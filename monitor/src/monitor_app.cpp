@@ -197,7 +197,8 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
   const config::Mission mission = config::loadMission(options.mission);
   const std::uint64_t hash = config::missionHash(mission);
   const auto profile = agent::selectDdsProfile(options.dds_profile, agent::defaultLoopbackProfile());
-  agent::DdsNode node(options.domain, "dodge-monitor", agent::DdsRole::monitor, profile);
+  agent::DdsNode node(options.domain, "dodge-monitor", agent::DdsRole::monitor, profile,
+                      agent::ddsSecurity(mission.security_dir, std::string(agent::kMonitorIdentity)));
   node.setLogSink([&](std::string_view line) { log.line("monitor: " + std::string(line)); });
   FleetView view(mission, hash);
   view.setLogSink([&](std::string_view line) { log.line(line); });
@@ -233,7 +234,13 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
   Clock::time_point next_publish{};
   RobotEvents events(mission.robots.size());
   std::vector<agent::Message> inbox;
+  const auto noteSecurity = [&] {
+    if (!mission.security_dir) return;
+    const agent::SecurityRefusals r = node.securityRefusals();
+    view.setSecurity({true, r.participants, r.messages, r.messages_by_topic});
+  };
   const auto finish = [&](const Ending& end, Clock::time_point now) {
+    noteSecurity();
     node.publish(view.coverageState(now));
     display.last(view, now);
     writeReport(view, now, options.out_dir);
@@ -244,6 +251,11 @@ int runMonitor(const MonitorOptions& options, const std::atomic<int>& stop_signa
     }
     log.line("monitor: " + end.why + "; " + statusLine(view, now));
     log.line("monitor: verdict: " + verdictLine(verdictOf(view)));
+    if (mission.security_dir) {
+      log.line("monitor: security refused " + std::to_string(view.security().refused_participants) +
+               " participants (authentication failed) and " + view.security().refused_messages_by_topic +
+               " messages that spoke for another robot");
+    }
     log.line("monitor: report written to " + (options.out_dir / "report.json").string() + " and report.svg");
     return end.code;
   };

@@ -84,6 +84,10 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
   j["double_covered_mini_cells"] = view.multiplyDrivenMiniCells();
   j["double_covered_m2"] = view.multiplyDrivenMiniCells() * mini_m2;
   j["all_finished"] = view.allFinished();
+  j["security"] = {{"on", view.security().on},
+                   {"refused_participants", view.security().refused_participants},
+                   {"refused_messages", view.security().refused_messages},
+                   {"refused_messages_by_topic", view.security().refused_messages_by_topic}};
   j["overlap"] = view.overlap();
   j["ratio"] = view.ratio();
   j["replicas_agree"] = view.replicasAgree();

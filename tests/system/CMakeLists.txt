@@ -68,20 +68,41 @@ target_compile_definitions(churn_test PRIVATE DODGE_CHURN_NODE_BIN="$<TARGET_FIL
 add_dependencies(churn_test dds-churn-node)
 dodge_set_warnings(churn_test)
 gtest_discover_tests(churn_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 300 LABELS "system;drill"
+  PROPERTIES TIMEOUT 300 LABELS drill
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
 
 # The fleet on a simulated network (deploy/netfleet.sh: network namespaces, the LAN profile,
-# loss, a cut link, a split). Needs root; one at a time (RESOURCE_LOCK), as each runs 9 processes.
+# loss, a cut link, a split). Needs root; each runs alone (RUN_SERIAL): 9 processes, and it
+# compares plan times.
 add_executable(netfleet_test netfleet_test.cpp)
 target_link_libraries(netfleet_test PRIVATE GTest::gtest GTest::gtest_main)
 target_include_directories(netfleet_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(netfleet_test PRIVATE
   DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
   DODGE_NETFLEET_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/netfleet.sh"
-  DODGE_LAUNCH_LOCAL_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/launch-local.sh")
+  DODGE_LAUNCH_LOCAL_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/launch-local.sh"
+  DODGE_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(netfleet_test dodge-agent dodge-monitor dodge)
 dodge_set_warnings(netfleet_test)
 gtest_discover_tests(netfleet_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 240 LABELS "system;drill" RESOURCE_LOCK netfleet
-             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile};DODGE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  PROPERTIES TIMEOUT 240 LABELS drill RUN_SERIAL TRUE
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
+
+# DDS Security drills: a fleet with `dodge security init` files against intruders (dds-intruder:
+# no certificate, another CA, a fleet member forging other robots' ids).
+add_executable(dds-intruder dds_intruder.cpp)
+target_link_libraries(dds-intruder PRIVATE dodge::dds dodge::config)
+dodge_set_warnings(dds-intruder)
+add_executable(security_test security_test.cpp)
+target_link_libraries(security_test PRIVATE dodge::config dodge::policy dodge::security GTest::gtest GTest::gtest_main)
+target_include_directories(security_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(security_test PRIVATE
+  DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+  DODGE_AGENT_BIN="$<TARGET_FILE:dodge-agent>"
+  DODGE_MONITOR_BIN="$<TARGET_FILE:dodge-monitor>"
+  DODGE_INTRUDER_BIN="$<TARGET_FILE:dds-intruder>")
+add_dependencies(security_test dodge-agent dodge-monitor dds-intruder)
+dodge_set_warnings(security_test)
+gtest_discover_tests(security_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120 LABELS drill
+             ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")

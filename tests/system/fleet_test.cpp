@@ -25,12 +25,18 @@
 #include "dds_domain.hpp"
 #include "dodge/config/mission.hpp"
 #include "dodge/policy/dodge_planner.hpp"
+#include "fleet.hpp"
 #include "temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using dodge::testing_support::ChildProcess;
+using dodge::testing_support::expectCompleteMission;
+using dodge::testing_support::Fleet;
+using dodge::testing_support::routeLines;
+using dodge::testing_support::singleProcessPlan;
+using dodge::testing_support::testMission;
 using dodge::testing_support::TempDir;
 using namespace std::chrono_literals;
 
@@ -40,133 +46,10 @@ int domainId() {
   return id;
 }
 
-// A mission of configs/missions made fast for tests: driving at `speed` mini-cells a second,
-// heartbeats every 50 ms, start-up waiting at most `start_timeout_s`.
-dodge::config::Mission testMission(const std::string& name, int start_timeout_s = 20, double speed = 400) {
-  dodge::config::Mission m = dodge::config::loadMission(fs::path(DODGE_CONFIGS_DIR) / "missions" / name);
-  m.execution.speed_cells_per_s = speed;
-  m.timing.heartbeat_period_ms = 50;
-  m.timing.start_timeout_s = start_timeout_s;
-  return m;
-}
-
-class Fleet {
- public:
-  Fleet() : out_(dir_.path() / "out") {}
-  // Reaps every process (killing those still running), then removes the shared-memory port files
-  // of this test's domain (fastrtps_port<N>, its _el lock and sem.*_mutex, N in the domain's
-  // port range 7400 + 250 * domain ..+249) that a killed process leaves behind. The domain is
-  // this process's alone (dds_domain.hpp) and its participants are all gone now.
-  ~Fleet() {
-    processes_.clear();
-    const int first = 7400 + 250 * domainId();
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator("/dev/shm", ec)) {
-      const std::string name = entry.path().filename().string();
-      for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
-        if (!name.starts_with(prefix)) continue;
-        const int port = std::atoi(name.c_str() + prefix.size());
-        if (port >= first && port < first + 250) fs::remove(entry.path(), ec);
-      }
-    }
-  }
-  Fleet(const Fleet&) = delete;
-  Fleet& operator=(const Fleet&) = delete;
-
-  std::string write(const std::string& name, const dodge::config::Mission& mission) const {
-    return dir_.write(name, dodge::config::formatMission(mission)).string();
-  }
-  ChildProcess& agent(const std::string& mission, int id, const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv{DODGE_AGENT_BIN, "--mission", mission, "--id", std::to_string(id), "--domain",
-                                  std::to_string(domainId()), "--out", out_.string()};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return start(std::move(argv), "agent-" + std::to_string(id) + "-" + std::to_string(processes_.size()));
-  }
-  ChildProcess& monitor(const std::string& mission, int timeout_s, const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv{DODGE_MONITOR_BIN, "--mission", mission, "--domain", std::to_string(domainId()), "--out",
-                                  out_.string(), "--timeout", std::to_string(timeout_s), "--view", "plain"};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return start(std::move(argv), "monitor");
-  }
-  // Any other process of the test (a browser, a watcher), reaped with the fleet.
-  ChildProcess& other(std::vector<std::string> argv, const std::string& log_name) { return start(std::move(argv), log_name); }
-  const fs::path& dir() const { return dir_.path(); }
-  const fs::path& out() const { return out_; }
-  nlohmann::json report() const {
-    std::ifstream in(out_ / "report.json");
-    return nlohmann::json::parse(in);
-  }
-  // Every process's output, for failure messages.
-  std::string logs() const {
-    std::ostringstream all;
-    for (const auto& p : processes_) all << "---- " << p->program() << " (pid " << p->pid() << ")\n" << p->output();
-    return all.str();
-  }
-
- private:
-  ChildProcess& start(std::vector<std::string> argv, const std::string& log_name) {
-    processes_.push_back(std::make_unique<ChildProcess>(std::move(argv), dir_.path() / (log_name + ".log"), env_));
-    return *processes_.back();
-  }
-
-  TempDir dir_;
-  fs::path out_;
-  std::vector<std::string> env_;
-  std::vector<std::unique_ptr<ChildProcess>> processes_;  // killed and reaped when the fleet goes
-};
-
-// The route file a robot wrote: its waypoints, one line each after the header.
-int routeLines(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  int n = -1;  // the header
-  while (std::getline(in, line)) ++n;
-  return n;
-}
-
-// The monitor exits 0 (complete coverage, every robot finished) and its report agrees: every
-// robot planned on the same replica, every free mini-cell was driven, nothing was dropped.
-void expectCompleteMission(Fleet& fleet, ChildProcess& monitor, std::vector<ChildProcess*> agents,
-                           std::size_t robots, std::chrono::milliseconds within) {
-  const auto code = monitor.waitFor(within);
-  ASSERT_TRUE(code.has_value()) << "the monitor did not end within " << within.count() << " ms\n" << fleet.logs();
-  EXPECT_EQ(*code, 0) << fleet.logs();
-  for (ChildProcess* a : agents) {
-    const auto agent_code = a->waitFor(10s);
-    ASSERT_TRUE(agent_code.has_value()) << "an agent did not end after the mission\n" << fleet.logs();
-    EXPECT_EQ(*agent_code, 0) << fleet.logs();
-    EXPECT_NE(a->output().find("peers' digests differing 0"), std::string::npos) << a->output();
-  }
-  const nlohmann::json report = fleet.report();
-  EXPECT_EQ(report["complete"], true);
-  EXPECT_EQ(report["coverage_fraction"], 1.0);
-  EXPECT_EQ(report["covered_mini_cells"], report["coverable_mini_cells"]);
-  EXPECT_EQ(report["replicas_agree"], true) << report.dump(1);
-  ASSERT_EQ(report["robots"].size(), robots);
-  for (const auto& r : report["robots"]) {
-    EXPECT_EQ(r["mini_cells_covered"], r["route_length"]) << "robot " << r["id"];
-    EXPECT_EQ(routeLines(fleet.out() / ("route-" + r["id"].dump() + ".csv")), r["route_length"].get<int>())
-        << "robot " << r["id"];
-  }
-  EXPECT_GE(report["ratio"].get<double>(), 1.0);
-}
-
-// What the learned planner makes of `mission` in one process, with the mission's options.
-dodge::plan::Partition singleProcessPlan(const dodge::config::Mission& mission) {
-  dodge::policy::DodgeOptions options;
-  options.policy = mission.policy;
-  options.block = mission.planning.block;
-  options.gamma = mission.planning.gamma;
-  options.post_pass = mission.planning.post_pass;
-  std::vector<dodge::map::CellId> starts;
-  for (const auto& r : mission.robots) starts.push_back(mission.grid.id(r.cell));
-  return dodge::policy::DodgePlanner(options).plan({&mission.grid, starts, mission.planning.seed});
-}
-
 // The yard plans on 2 x 2 blocks (auto); each robot's route is that of the single-process
 // learned planner's subarea on the same mission.
 TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
-  Fleet fleet;
+  Fleet fleet(domainId());
   const dodge::config::Mission yard = testMission("yard-4.yaml");
   ASSERT_EQ(dodge::config::blockSize(yard), 2);
   const std::string mission = fleet.write("yard-4.yaml", yard);
@@ -184,7 +67,7 @@ TEST(Fleet, FourRobotsOnTheYardCoverItAllWithIdenticalReplicas) {
 }
 
 TEST(Fleet, EightRobotsOnATerrainCoverItAllWithIdenticalReplicas) {
-  Fleet fleet;
+  Fleet fleet(domainId());
   const std::string mission = fleet.write("terrain-8.yaml", testMission("terrain-8.yaml"));
   ChildProcess& monitor = fleet.monitor(mission, 40);
   std::vector<ChildProcess*> agents;
@@ -194,7 +77,7 @@ TEST(Fleet, EightRobotsOnATerrainCoverItAllWithIdenticalReplicas) {
 }
 
 TEST(Fleet, RobotsStartedInShuffledOrderAndLateStillComplete) {
-  Fleet fleet;
+  Fleet fleet(domainId());
   const std::string mission = fleet.write("yard-4.yaml", testMission("yard-4.yaml"));
   std::vector<ChildProcess*> agents;
   for (const int id : {3, 1}) agents.push_back(&fleet.agent(mission, id));
@@ -263,7 +146,7 @@ TEST(Fleet, EightRobotsOnTheDepotFloorStartedByLaunchLocalCoverTheReachableArea)
 }
 
 TEST(Fleet, ARobotWithAnotherMissionIsRefusedAndTheFleetGoesOnWithoutIt) {
-  Fleet fleet;
+  Fleet fleet(domainId());
   const dodge::config::Mission ours = testMission("yard-4.yaml");
   dodge::config::Mission theirs = testMission("yard-4.yaml", 4);
   theirs.planning.seed = 99;  // any difference makes another mission hash
@@ -371,7 +254,7 @@ struct Drill {
     }
   }
 
-  Fleet fleet;
+  Fleet fleet{domainId()};
   ChildProcess* monitor = nullptr;
   std::vector<ChildProcess*> agents;
   dodge::config::Mission mission;
@@ -506,7 +389,7 @@ namespace {
 // tests/system/browser_watch.py reading what the page shows over the DevTools protocol. Screenshots (during.png once the page lists the death, complete.png at the end) go
 // to the build tree's tests/system/browser/, kept after the test.
 TEST(Browser, TheLiveViewShowsADrillItsDeathAndItsVerdict) {
-  Fleet fleet;
+  Fleet fleet(domainId());
   const double speed = 100;
   const dodge::config::Mission mission = drillMission("yard-4.yaml", dodge::config::ReplanParticipants::neighbours, speed, 0);
   const std::string file = fleet.write("yard-4.yaml", mission);

@@ -54,16 +54,22 @@ struct FleetRun {
     for (const auto& [id, code] : exits) all += "---- agent-" + std::to_string(id) + ".log\n" + agentLog(id);
     return all;
   }
-  // The longest "planned in X s" of the robots (epoch 0).
-  double planSeconds() const {
-    double worst = 0.0;
+  // The fleet's plan time: the shortest "planned in X s" (epoch 0), that of the robot that began
+  // last, once it had heard every robot (the others began earlier and waited for it).
+  double planSeconds() const { return plannedIn().front(); }
+  // The longest: discovery of the last robot included.
+  double planAndJoinSeconds() const { return plannedIn().back(); }
+  std::vector<double> plannedIn() const {
+    std::vector<double> all;
     const std::regex planned("planned in ([0-9.]+) s");
     for (const auto& [id, code] : exits) {
       std::smatch m;
       const std::string log = agentLog(id);
-      if (std::regex_search(log, m, planned)) worst = std::max(worst, std::stod(m[1]));
+      if (std::regex_search(log, m, planned)) all.push_back(std::stod(m[1]));
     }
-    return worst;
+    std::sort(all.begin(), all.end());
+    if (all.empty()) all.push_back(0.0);
+    return all;
   }
   std::set<std::string> digests() const {
     std::set<std::string> all;
@@ -90,7 +96,7 @@ void runFleet(FleetRun& run, const std::vector<std::string>& faults, const std::
   ASSERT_EQ(geteuid(), 0U) << "network namespaces need root: run the tests as root (CI does)";
   std::vector<std::string> argv{"/bin/bash", script, "8", "--out", run.out.string(), "--timeout", "150"};
   argv.insert(argv.end(), faults.begin(), faults.end());
-  ChildProcess fleet(argv, run.dir.path() / "netfleet.out");
+  ChildProcess fleet(argv, run.dir.path() / "netfleet.out", {"DODGE_BUILD_DIR=" DODGE_BUILD_DIR});
   const auto code = fleet.waitFor(200s);
   ASSERT_TRUE(code.has_value()) << "netfleet.sh did not end\n" << fleet.output();
   run.status = *code;
@@ -163,7 +169,7 @@ void expectHealed(const FleetRun& run, const std::vector<std::set<int>>& sides, 
             << " left to drive, the re-plan's overlap " << overlap << " cells\n";
 }
 
-TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopback) {
+TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopbackWithOrWithoutSecurity) {
   FleetRun lan;
   runFleet(lan, {});
   expectComplete(lan);
@@ -174,7 +180,7 @@ TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopback) {
                       "--out", loopback.out.string(), "--domain",
                       // a fleet_test domain, locked as fleet_test locks it
                       std::to_string(dodge::testing_support::lockDdsDomain(1, 99))},
-                     loopback.dir.path() / "launch.out");
+                     loopback.dir.path() / "launch.out", {"DODGE_BUILD_DIR=" DODGE_BUILD_DIR});
   ASSERT_EQ(local.waitFor(150s), 0) << local.output();
   for (int id = 0; id < 8; ++id) loopback.exits[id] = 0;
   ASSERT_EQ(lan.digests().size(), 1U) << lan.logs();
@@ -182,6 +188,16 @@ TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopback) {
   EXPECT_LE(lan.planSeconds(), 1.5 * loopback.planSeconds() + 0.5) << lan.logs();
   std::cout << "[ measured ] plan time " << lan.planSeconds() << " s in namespaces (LAN profile), "
             << loopback.planSeconds() << " s over loopback\n";
+  // DDS Security on (netfleet.sh --secure: PKI-DH, Access-Permissions, AES-GCM-GMAC): the same plan.
+  FleetRun secured;
+  runFleet(secured, {"--secure"});
+  expectComplete(secured);
+  for (const auto& [id, code] : secured.exits) EXPECT_EQ(code, 0) << "robot " << id;
+  EXPECT_NE(secured.agentLog(0).find("DDS Security on as robot-0"), std::string::npos) << secured.agentLog(0);
+  EXPECT_EQ(secured.digests(), lan.digests()) << secured.logs();
+  std::cout << "[ measured ] plan time " << secured.planSeconds() << " s in namespaces with DDS Security ("
+            << secured.planAndJoinSeconds() << " s with the last robot's discovery), " << lan.planSeconds() << " s ("
+            << lan.planAndJoinSeconds() << " s) without\n";
 }
 
 TEST(NetFleet, TenPercentLossCompletesWithoutAFalseDeath) {
@@ -190,7 +206,8 @@ TEST(NetFleet, TenPercentLossCompletesWithoutAFalseDeath) {
   expectComplete(run);
   EXPECT_EQ(run.falseDeaths(), 0) << run.logs();
   for (const auto& [id, code] : run.exits) EXPECT_EQ(code, 0) << "robot " << id;
-  std::cout << "[ measured ] 10% loss: plan time " << run.planSeconds() << " s, false deaths " << run.falseDeaths() << "\n";
+  std::cout << "[ measured ] 10% loss: plan time " << run.planSeconds() << " s (" << run.planAndJoinSeconds()
+            << " s with the last robot's discovery), false deaths " << run.falseDeaths() << "\n";
 }
 
 TEST(NetFleet, ThirtyPercentLossCompletesAndEveryRobotDeclaredDeadIsReplanned) {
@@ -206,7 +223,8 @@ TEST(NetFleet, ThirtyPercentLossCompletesAndEveryRobotDeclaredDeadIsReplanned) {
   for (const auto& [id, code] : run.exits) {
     EXPECT_TRUE(code == 0 || (code == 4 && replanned.count(id) != 0)) << "robot " << id << " exited " << code;
   }
-  std::cout << "[ measured ] 30% loss: plan time " << run.planSeconds() << " s, robots declared dead " << replanned.size()
+  std::cout << "[ measured ] 30% loss: plan time " << run.planSeconds() << " s (" << run.planAndJoinSeconds()
+            << " s with the last robot's discovery), robots declared dead " << replanned.size()
             << "\n";
 }
 

@@ -7,7 +7,9 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <string_view>
 #include <thread>
 #include <utility>
@@ -17,6 +19,7 @@
 #include <dodge/ros/nav_msgsPubSubTypes.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -115,24 +118,122 @@ class Inbox {
   std::vector<Message> queue_;
 };
 
-// Takes every sample as it arrives, drops this participant's own, queues it as a Message.
+using eprosima::fastrtps::rtps::GuidPrefix_t;
+
+// The robot a message speaks for: the id it carries as its sender.
+std::uint32_t senderOf(const Heartbeat& m) { return m.robot_id; }
+std::uint32_t senderOf(const NodeChoice& m) { return m.robot_id; }
+std::uint32_t senderOf(const ReplicaDigest& m) { return m.robot_id; }
+std::uint32_t senderOf(const Plan& m) { return m.robot_id; }
+std::uint32_t senderOf(const Progress& m) { return m.robot_id; }
+std::uint32_t senderOf(const ReplanAck& m) { return m.robot_id; }
+std::uint32_t senderOf(const ReplanCommit& m) { return m.coordinator_id; }
+
+// Who each authenticated remote participant is (security on). Fast DDS reports a participant
+// only after PKI-DH authenticated it, and its GUID prefix is derived from its certificate's
+// subject (the handshake checks both), so the prefix on a sample names its certificate.
+class Authenticated {
+ public:
+  void add(const GuidPrefix_t& participant, std::optional<std::uint32_t> robot) {
+    std::lock_guard lock(mutex_);
+    who_[participant] = robot;
+  }
+  // A failed authentication: counted once per participant (Fast DDS retries the handshake).
+  void refuseParticipant(const GuidPrefix_t& participant) {
+    std::lock_guard lock(mutex_);
+    refused_.insert(participant);
+  }
+  // True when a sample that `writer`'s participant wrote may carry `sender`; counts it otherwise.
+  bool allows(const GuidPrefix_t& writer, std::uint32_t sender, const char* topic) {
+    std::lock_guard lock(mutex_);
+    const auto it = who_.find(writer);
+    if (it != who_.end() && it->second == sender) return true;
+    ++by_topic_[topic];
+    return false;
+  }
+  SecurityRefusals refusals() const {
+    std::lock_guard lock(mutex_);
+    SecurityRefusals out;
+    out.participants = refused_.size();
+    std::string topics;
+    for (const auto& [topic, n] : by_topic_) {
+      out.messages += n;
+      topics += (topics.empty() ? "" : ", ") + topic + " " + std::to_string(n);
+    }
+    out.messages_by_topic = std::to_string(out.messages) + (topics.empty() ? "" : " (" + topics + ")");
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<GuidPrefix_t, std::optional<std::uint32_t>> who_;  // nullopt: authenticated, not a robot
+  std::set<GuidPrefix_t> refused_;
+  std::map<std::string, std::uint64_t> by_topic_;
+};
+
+// Feeds Authenticated from Fast DDS's participant events.
+class SecurityListener final : public dds::DomainParticipantListener {
+ public:
+  explicit SecurityListener(Authenticated& authenticated) : authenticated_(&authenticated) {}
+  void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    if (info.status != Status::DISCOVERED_PARTICIPANT) return;
+    std::optional<std::uint32_t> robot;
+    for (const auto& property : info.info.identity_token_.properties()) {
+      if (property.name() == "dds.cert.sn") robot = robotIdOfSubject(property.value());
+    }
+    authenticated_->add(info.info.m_guid.guidPrefix, robot);
+  }
+  void onParticipantAuthentication(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) {
+      authenticated_->refuseParticipant(info.guid.guidPrefix);
+    }
+  }
+
+ private:
+  Authenticated* authenticated_;
+};
+
+// Takes every sample as it arrives, drops this participant's own, queues it as a Message. On a
+// secured node, also drops (and counts) a sample whose sender is not its writer's identity.
 template <typename DdsType, typename Message>
 class QueueingListener final : public dds::DataReaderListener {
  public:
-  QueueingListener(Inbox& inbox, eprosima::fastrtps::rtps::GuidPrefix_t own) : inbox_(&inbox), own_(own) {}
+  QueueingListener(Inbox& inbox, GuidPrefix_t own, const char* topic, Authenticated* authenticated)
+      : inbox_(&inbox), own_(own), topic_(topic), authenticated_(authenticated) {}
   void on_data_available(dds::DataReader* reader) override {
     DdsType sample;
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == RetCode::RETCODE_OK) {
-      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_) continue;
-      inbox_->push(fromIdl<Message>(sample));
+      const GuidPrefix_t& writer = info.sample_identity.writer_guid().guidPrefix;
+      if (!info.valid_data || writer == own_) continue;
+      Message message = fromIdl<Message>(sample);
+      if (authenticated_ != nullptr && !authenticated_->allows(writer, senderOf(message), topic_)) continue;
+      inbox_->push(std::move(message));
     }
   }
 
  private:
   Inbox* inbox_;
-  eprosima::fastrtps::rtps::GuidPrefix_t own_;
+  GuidPrefix_t own_;
+  const char* topic_;
+  Authenticated* authenticated_;  // null: security off
 };
+
+// The participant properties that turn the builtin security plugins on with `files`.
+void addSecurityProperties(dds::DomainParticipantQos& qos, const IdentityFiles& files) {
+  const auto file = [](const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); };
+  auto& properties = qos.properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(files.ca));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(files.certificate));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(files.private_key));
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(files.ca));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(files.governance));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 
 // The topics a node may write, one writer each.
 enum class Writer { heartbeats, choices, digests, plans, progress, coverage, acks, commits, route_path };
@@ -229,12 +330,16 @@ DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& re
 
 struct DdsNode::Impl {
   Inbox inbox;
+  // Declared before the participant: its listener outlives it.
+  std::unique_ptr<Authenticated> authenticated;  // null: security off
+  std::unique_ptr<SecurityListener> participant_listener;
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
   std::array<dds::DataWriter*, kWriterKinds> writers{};  // by Writer; null where the role writes none
   dds::DataReader* heartbeat_reader = nullptr;
+  dds::DataReader* choice_reader = nullptr;
   std::string summary;
   ReasonCounter<Writer, kWriterKinds> failed_writes;
   std::function<void(std::string_view)> log;
@@ -295,7 +400,8 @@ struct DdsNode::Impl {
       throw DdsError(std::string("dds: data_reader profile '") + spec.reader_profile + "': expected it in " +
                      std::getenv(kProfileVariable) + ", found nothing");
     }
-    listeners.push_back(std::make_unique<QueueingListener<DdsType, Message>>(inbox, participant->guid().guidPrefix));
+    listeners.push_back(std::make_unique<QueueingListener<DdsType, Message>>(inbox, participant->guid().guidPrefix, spec.name,
+                                                                             authenticated.get()));
     dds::DataReader* r = subscriber->create_datareader(t, qos, listeners.back().get(), dds::StatusMask::data_available());
     if (r == nullptr) throw DdsError(std::string("dds: cannot create a reader on ") + spec.name);
     return r;
@@ -322,7 +428,8 @@ struct DdsNode::Impl {
   }
 };
 
-DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile)
+DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile,
+                 const std::optional<DdsSecurity>& security)
     : impl_(std::make_unique<Impl>()) {
   impl_->role = role;
   if (domain < 0 || domain > 232) {
@@ -342,8 +449,18 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   impl_->summary = violation.empty() ? "loopback only (" + loopbackTransports(qos) + "), profile " + profile.file.string()
                                      : "profile " + profile.file.string() + ": " + violation;
   qos.name(name);
-  impl_->participant = factory->create_participant(domain, qos);
-  if (impl_->participant == nullptr) throw DdsError("dds: cannot create a participant on domain " + std::to_string(domain));
+  if (security) {
+    checkIdentityFiles(security->files, security->identity);
+    addSecurityProperties(qos, security->files);
+    impl_->authenticated = std::make_unique<Authenticated>();
+    impl_->participant_listener = std::make_unique<SecurityListener>(*impl_->authenticated);
+    impl_->summary += "; DDS Security on as " + security->identity;
+  }
+  impl_->participant = factory->create_participant(domain, qos, impl_->participant_listener.get(), dds::StatusMask::none());
+  if (impl_->participant == nullptr) {
+    throw DdsError("dds: cannot create a participant on domain " + std::to_string(domain) +
+                   (security ? " with DDS Security (Fast DDS refused the security files or plugins)" : ""));
+  }
   impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (impl_->publisher == nullptr || impl_->subscriber == nullptr) throw DdsError("dds: cannot create a publisher or subscriber");
@@ -364,7 +481,7 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
     d.reader<msg::ReplanAck, ReplanAck>(msg::kReplanAcksTopic, ack);
     d.addWriter(Writer::acks, ack);
     d.addWriter(Writer::commits, commit);
-    d.reader<msg::NodeChoice, NodeChoice>(msg::kChoicesTopic, choice);
+    d.choice_reader = d.reader<msg::NodeChoice, NodeChoice>(msg::kChoicesTopic, choice);
     d.addWriter(Writer::heartbeats, heartbeat);
     d.addWriter(Writer::choices, choice);
     d.addWriter(Writer::digests, digest);
@@ -448,6 +565,17 @@ std::size_t DdsNode::wait(std::vector<Message>& out, std::chrono::milliseconds t
 }
 
 const std::string& DdsNode::transportSummary() const { return impl_->summary; }
+
+int DdsNode::matchedChoiceWriters() const {
+  if (impl_->choice_reader == nullptr) return 0;
+  dds::SubscriptionMatchedStatus status;
+  impl_->choice_reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+SecurityRefusals DdsNode::securityRefusals() const {
+  return impl_->authenticated ? impl_->authenticated->refusals() : SecurityRefusals{0, 0, "0"};
+}
 
 int DdsNode::matchedHeartbeatWriters() const {
   dds::SubscriptionMatchedStatus status;

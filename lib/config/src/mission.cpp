@@ -41,7 +41,7 @@ constexpr double kTerrainObstacles = 0.1;
 // ---------------------------------------------------------------------------------------------
 // The schema (mission.hpp documents every key with its default)
 
-constexpr std::array<KeySpec, 8> kMissionKeys{{
+constexpr std::array<KeySpec, 9> kMissionKeys{{
     {"map", "a map with exactly one of file, terrain"},
     {"robots", "a list of robots, each {id, start}"},
     {"policy", "a policy file name"},
@@ -50,6 +50,7 @@ constexpr std::array<KeySpec, 8> kMissionKeys{{
     {"execution", "a map with keys speed_cells_per_s"},
     {"replan", "a map with keys participants"},
     {"robot", "a map with keys tool_width_m, radius_m"},
+    {"security", "a map with key dir"},
 }};
 constexpr std::array<KeySpec, 2> kMapKeys{{
     {"file", "a map file name (a ROS map .yaml or a text map)"},
@@ -89,6 +90,9 @@ constexpr std::array<KeySpec, 1> kReplanKeys{{
     {"participants", "one of neighbours, all"},
 }};
 constexpr std::array<std::string_view, 2> kParticipants{"neighbours", "all"};
+constexpr std::array<KeySpec, 1> kSecurityKeys{{
+    {"dir", "the folder dodge security init wrote"},
+}};
 constexpr std::array<KeySpec, 2> kRobotSizeKeys{{
     {"tool_width_m", "a positive number (metres)"},
     {"radius_m", "a number of 0 or more (metres)"},
@@ -318,6 +322,17 @@ ReplanOptions readReplan(const YamlMap& top) {
        node.IsScalar() ? detail::closestNameHint(text, kParticipants) : std::string());
 }
 
+std::optional<fs::path> readSecurity(const YamlMap& top, const fs::path& base_dir) {
+  if (!top.has("security") || top.value("security").IsNull()) return std::nullopt;
+  const YamlMap section = readSection(top, "security", kSecurityKeys);
+  if (!section.has("dir")) {
+    fail(top.atKey("security"), "security", "expected a map with key dir, found none", "");
+  }
+  const YAML::Node& node = section.value("dir");
+  if (!node.IsScalar() || node.Scalar().empty()) section.failValue("dir");
+  return resolved(node.Scalar(), base_dir);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The map and the starts
 
@@ -425,6 +440,7 @@ Mission parseMission(std::string_view yaml_text, const std::string& source, cons
   mission.timing = readTiming(top);
   mission.execution = readExecution(top);
   mission.replan = readReplan(top);
+  mission.security_dir = readSecurity(top, base_dir);
 
   mission.map_file = map_entry.file;
   mission.terrain = map_entry.terrain;
@@ -514,6 +530,9 @@ std::uint64_t missionHash(const Mission& mission) {
   h.text("robot");
   h.f64(mission.footprint.tool_width);
   h.f64(mission.footprint.radius);
+  // Secured and open robots cannot hear each other; the folder may differ from robot to robot.
+  // An open mission hashes as before the section existed.
+  if (mission.security_dir) h.text("secured");
   return h.value();
 }
 
@@ -566,6 +585,9 @@ std::string formatMission(const Mission& mission) {
       << "}\n";
   out << "execution: {speed_cells_per_s: " << exactNumber(mission.execution.speed_cells_per_s) << "}\n";
   out << "replan: {participants: " << toString(mission.replan.participants) << "}\n";
+  if (mission.security_dir) {
+    out << "security: {dir: " << quoted(fs::absolute(*mission.security_dir).lexically_normal().generic_string()) << "}\n";
+  }
   if (mission.footprint.any()) {
     out << "robot: {";
     if (mission.footprint.tool_width > 0.0) out << "tool_width_m: " << exactNumber(mission.footprint.tool_width) << (mission.footprint.radius > 0.0 ? ", " : "");

@@ -127,8 +127,8 @@ TEST(DdsProfile, ADefaultThatIsNotLoopbackOnlyIsRefused) {
     DdsNode node(7, "daemon_test", DdsRole::robot, DdsProfileChoice{lan, false});
     FAIL() << "a participant was created";
   } catch (const DdsError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected a loopback-only participant profile (is_default_profile), found builtin "
-                                         "transports"),
+    EXPECT_NE(std::string(e.what()).find("expected a loopback-only participant profile (is_default_profile), found a UDPv4 "
+                                         "transport without an interface whitelist"),
               std::string::npos)
         << e.what();
   }

@@ -278,7 +278,7 @@ TEST(MissionErrorTest, SyntaxErrorNamesTheFileLineAndColumn) {
 }
 
 TEST(MissionErrorTest, TopLevelMustBeAMap) {
-  constexpr std::string_view kKeys = "map, robots, policy, planning, timing, execution, replan, robot";
+  constexpr std::string_view kKeys = "map, robots, policy, planning, timing, execution, replan, robot, security";
   EXPECT_EQ(missionError("- map\n- robots\n"),
             "mission.yaml:1:1: top level: expected a map with keys " + std::string(kKeys) + ", found a list");
   EXPECT_EQ(missionError("# only a comment\n"),
@@ -287,7 +287,7 @@ TEST(MissionErrorTest, TopLevelMustBeAMap) {
 
 TEST(MissionErrorTest, UnknownKeyGetsADidYouMeanHint) {
   EXPECT_EQ(missionError(withRest("replans: {participants: all}\n")),
-            "mission.yaml:8:1: key: expected one of map, robots, policy, planning, timing, execution, replan, robot, found "
+            "mission.yaml:8:1: key: expected one of map, robots, policy, planning, timing, execution, replan, robot, security, found "
             "'replans'\nhint: did you mean 'replan'?");
 }
 
@@ -489,6 +489,30 @@ TEST(MissionRobotsErrorTest, TwoRobotsOnOneCellNameBothPlaces) {
 TEST(MissionOptionsErrorTest, PolicyMustBeAFileName) {
   EXPECT_EQ(missionError(withRest("policy: [a.policy]\n")),
             "mission.yaml:8:9: policy: expected a policy file name, found a list");
+}
+
+// security.dir turns DDS Security on; the folder is taken from the mission's folder, reads back
+// from the formatted mission, and hashes the mission apart from the open one.
+TEST(MissionTest, ASecuritySectionNamesTheFolderFromTheMissionsFolder) {
+  const Mission open = parse(kMapAndRobots);
+  EXPECT_FALSE(open.security_dir);
+  const Mission secured = parse(withRest("security: {dir: ../security}\n"));
+  ASSERT_TRUE(secured.security_dir);
+  EXPECT_EQ(*secured.security_dir, missionsDir() / "../security");
+  EXPECT_NE(missionHash(secured), missionHash(open));
+  TempDir dir;
+  const Mission back = parseMission(formatMission(secured), "formatted.yaml", dir.path());
+  ASSERT_TRUE(back.security_dir);
+  EXPECT_EQ(fs::weakly_canonical(*back.security_dir), fs::weakly_canonical(*secured.security_dir));
+  EXPECT_EQ(missionHash(back), missionHash(secured));
+  EXPECT_FALSE(parse(withRest("security:\n")).security_dir);  // an empty section: off
+}
+
+TEST(MissionOptionsErrorTest, SecurityNeedsADir) {
+  EXPECT_EQ(missionError(withRest("security: {folder: x}\n")),
+            "mission.yaml:8:12: key in security: expected one of dir, found 'folder'");
+  EXPECT_EQ(missionError(withRest("security: {dir: [x]}\n")),
+            "mission.yaml:8:17: security.dir: expected the folder dodge security init wrote, found a list");
 }
 
 TEST(MissionOptionsErrorTest, SectionsMustBeMaps) {

@@ -106,6 +106,14 @@ struct ReplanView {
   bool superseded = false;
 };
 
+// What the monitor's secured DDS node refused (agent::SecurityRefusals), for the report.
+struct SecurityView {
+  bool on = false;                           // the mission has a security section
+  std::uint64_t refused_participants = 0;    // authentication failed
+  std::uint64_t refused_messages = 0;        // spoke for another robot than the writer's certificate
+  std::string refused_messages_by_topic = "0";
+};
+
 class FleetView {
  public:
   // `mission` must outlive the view. Robots are those of the mission, in its (id) order.
@@ -167,6 +175,10 @@ class FleetView {
   const agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds>& rejections() const { return rejected_; }
   int restarts() const;  // over all robots
 
+  // The monitor's node sets what security refused; the report shows it.
+  void setSecurity(SecurityView security) { security_ = std::move(security); }
+  const SecurityView& security() const { return security_; }
+
   // Where log lines go (each starts with "monitor: "); none by default.
   void setLogSink(std::function<void(std::string_view)> sink) { log_ = std::move(sink); }
 
@@ -199,6 +211,7 @@ class FleetView {
   std::optional<Clock::time_point> last_accepted_;
   agent::ReasonCounter<MonitorRejection, kMonitorRejectionKinds> rejected_;
   std::function<void(std::string_view)> log_;
+  SecurityView security_;
   std::vector<ReplanView> replans_;
   std::vector<TimelineEvent> events_;
   std::vector<DriveSample> samples_;

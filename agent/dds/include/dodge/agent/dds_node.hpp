@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dodge/agent/fleet_security.hpp"
 #include "dodge/agent/messages.hpp"
 #include "dodge/agent/transport.hpp"
 #include "dodge/core/error.hpp"
@@ -64,6 +65,30 @@ struct RoutePath {
   std::vector<Pose> poses;
 };
 
+// DDS Security for a node: the builtin PKI-DH authentication, Access-Permissions and
+// AES-GCM-GMAC plugins with `identity`'s files (fleet_security.hpp).
+struct DdsSecurity {
+  std::string identity;  // robotIdentity(id) or kMonitorIdentity
+  IdentityFiles files;
+};
+
+// Security for `identity` from the mission's security folder; nullopt (off) without one.
+inline std::optional<DdsSecurity> ddsSecurity(const std::optional<std::filesystem::path>& dir, const std::string& identity) {
+  if (!dir) return std::nullopt;
+  return DdsSecurity{identity, identityFiles(*dir, identity)};
+}
+
+// What a secured node refused so far (both stay 0 on an open node).
+struct SecurityRefusals {
+  // Remote participants whose authentication failed (no certificate of the fleet CA, a bad
+  // handshake); Fast DDS never matches them, so nothing they send arrives.
+  std::uint64_t participants = 0;
+  // Samples from authenticated participants that spoke for another robot: a robot id that is not
+  // the one in the sender's certificate, or any robot id from the monitor. Dropped unseen.
+  std::uint64_t messages = 0;
+  std::string messages_by_topic;  // "0", or "3 (rt/dodge/choices 2, rt/dodge/heartbeats 1)"
+};
+
 enum class DdsRole {
   robot,    // writes heartbeats, choices, digests, plans, progress, replan acks and commits;
             // reads all of them but plans (its own replica holds every plan)
@@ -75,7 +100,11 @@ class DdsNode final : public Transport {
   // Joins `domain` (0..232) as `name` (the participant name peers see). When the profile was
   // not the user's choice, refuses (DdsError) a participant QoS that is not loopback-only, so
   // that a missing or wrong profile never sends discovery multicast out of the machine.
-  DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile);
+  // With `security`, checks its files first (SecurityError naming the file) and turns the
+  // builtin plugins on; every received sample must then come from the participant
+  // authenticated as the robot it names (SecurityRefusals).
+  DdsNode(int domain, const std::string& name, DdsRole role, const DdsProfileChoice& profile,
+          const std::optional<DdsSecurity>& security = std::nullopt);
   ~DdsNode() override;
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
@@ -120,6 +149,11 @@ class DdsNode final : public Transport {
   const std::string& transportSummary() const;
   // Remote endpoints matched so far on the heartbeats topic (for start-up logs).
   int matchedHeartbeatWriters() const;
+  // Writers matched so far on the choices topic, this node's own included (robot role; 0 for
+  // the monitor).
+  int matchedChoiceWriters() const;
+  // What security refused so far; safe to call from the owner's thread at any time.
+  SecurityRefusals securityRefusals() const;
 
  private:
   struct Impl;

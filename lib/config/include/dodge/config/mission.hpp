@@ -45,6 +45,9 @@
 //                              #   so that a mini-cell is this wide (start cells are then cells
 //                              #   of the resampled grid; poses are taken to them)
 //     radius_m: 0.3            #   0 or more: obstacles are inflated by it first
+//   security:                  # optional: DDS Security on (README "DDS Security")
+//     dir: ../security         #   the folder `dodge security init` wrote, relative to the
+//                              #   mission's folder; each robot reads its own files from it
 //
 // An optional section left empty (`timing:` with nothing under it) takes all its defaults.
 // Starts come from the mission only: a text map's start marks are ignored. Every key is checked;
@@ -110,6 +113,7 @@ struct Mission {
   ExecutionOptions execution;
   ReplanOptions replan;
   map::Footprint footprint;                 // robot.tool_width_m, robot.radius_m (0: none); the grid has it applied
+  std::optional<std::filesystem::path> security_dir;  // security.dir, resolved; absent: DDS Security off
 };
 
 // Reads and checks a mission file; relative paths in it are taken from its folder.
