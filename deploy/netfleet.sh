@@ -10,7 +10,7 @@
 #
 #   deploy/netfleet.sh N [--mission FILE] [--out DIR] [--speed X] [--timeout S]
 #                        [--loss PCT] [--cut ID:AT:FOR] [--split AT:FOR] [--kill ID:AT]
-#                        [--profile FILE] [--domain D] [--secure]
+#                        [--profile FILE] [--domain D] [--secure] [--peers]
 #
 # Faults (nftables inside the namespaces; times in seconds after the daemons start):
 #   --loss PCT      every packet that reaches a robot's namespace is dropped with probability
@@ -23,18 +23,20 @@
 #                   heal; the monitor (a ground station) hears both halves throughout
 #   --kill ID:AT    SIGKILL robot ID at AT (repeatable)
 # --secure turns DDS Security on with the files in DIR/security (made by `dodge security init`
-# when absent). --cut and --split may be repeated. Logs, routes and the monitor's report.json / report.svg go
+# when absent), and implies --peers. --peers adds every node's address to the profile as an
+# initial peer (unicast discovery beside multicast; DIR/profile-peers.xml). --cut and --split
+# may be repeated. Logs, routes and the monitor's report.json / report.svg go
 # to DIR (default out/netfleet); DIR/netfleet.log has what the harness did and when. Exits with
 # the monitor's status (0: every reachable free cell covered).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DODGE_BUILD_DIR:-$root/build/release}"
 
-usage() { sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 1 ]] || usage
 robots="$1"; shift
 [[ "$robots" =~ ^[0-9]+$ && "$robots" -ge 1 && "$robots" -le 20 ]] || { echo "netfleet: N: expected 1..20 robots, found '$robots'" >&2; exit 2; }
-mission="" out="$root/out/netfleet" speed="" timeout_s=180 loss="" profile="$root/configs/dds/lan.xml" domain=0 secure=0
+mission="" out="$root/out/netfleet" speed="" timeout_s=180 loss="" profile="$root/configs/dds/lan.xml" domain=0 secure=0 peers=0
 cuts=() splits=() kills=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -48,7 +50,8 @@ while [[ $# -gt 0 ]]; do
     --kill) kills+=("$2"); shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
-    --secure) secure=1; shift ;;
+    --secure) secure=1; peers=1; shift ;;
+    --peers) peers=1; shift ;;
     -h|--help) usage ;;
     *) echo "netfleet: unknown option '$1'" >&2; usage ;;
   esac
@@ -181,6 +184,18 @@ EOF
 fi
 say "network: bridge $bridge, ${#ids[@]} robots on $subnet.0/24 ($(address_of "${ids[0]}")...), monitor $subnet.2; loss ${loss:-0} %"
 
+# Secured discovery over multicast alone left a pair of robots unauthenticated in 2 of 3 runs
+# (Fast DDS 2.9; README "DDS Security"); listing the peers did not in 6 of 6.
+if [[ $peers -eq 1 ]]; then
+  grep -q '<initialPeersList>' "$profile" && { echo "netfleet: --peers: $profile lists initial peers already" >&2; exit 2; }
+  grep -q '</discovery_config>' "$profile" || { echo "netfleet: --peers: expected a <discovery_config> in $profile, found none" >&2; exit 2; }
+  list=""
+  for address in "$subnet.2" $(for id in "${ids[@]}"; do address_of "$id"; done); do
+    list+="<locator><udpv4><address>$address</address></udpv4></locator>"
+  done
+  sed "s|</discovery_config>|</discovery_config><initialPeersList>$list</initialPeersList>|" "$profile" >"$out/profile-peers.xml"
+  profile="$out/profile-peers.xml"
+fi
 export FASTRTPS_DEFAULT_PROFILES_FILE="$profile"
 for id in "${ids[@]}"; do
   ip netns exec "$(node_ns "r$id")" "$agent" --mission "$mission" --id "$id" --domain "$domain" --out "$out" \
