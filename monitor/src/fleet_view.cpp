@@ -213,6 +213,8 @@ void FleetView::onPlan(const agent::Plan& message, Clock::time_point now) {
                      message.epoch});
   robot.has_plan = true;
   robot.plan = message;
+  robot.pre_driven.resize(message.route.size());
+  for (std::size_t k = 0; k < message.route.size(); ++k) robot.pre_driven[k] = drive_counts_[miniIndex(message.route[k])] > 0;
   robot.covered = 0;
   robot.current = {};
   notePlanChange(now);
@@ -434,6 +436,17 @@ void FleetView::followWinningBranch(Clock::time_point now) {
 
 int FleetView::multiplyDrivenMiniCells() const {
   return static_cast<int>(std::count_if(drive_counts_.begin(), drive_counts_.end(), [](std::uint8_t c) { return c >= 2; }));
+}
+
+int FleetView::transitMiniCells(const RobotView& robot) const {
+  const auto end = robot.pre_driven.begin() + std::min<std::size_t>(robot.covered, robot.pre_driven.size());
+  return static_cast<int>(std::count(robot.pre_driven.begin(), end, std::uint8_t{1}));
+}
+
+int FleetView::transitMiniCells() const {
+  int sum = 0;
+  for (const RobotView& r : robots_) sum += transitMiniCells(r);
+  return sum;
 }
 
 

@@ -37,6 +37,8 @@ nlohmann::json robotJson(const FleetView& view, const RobotView& r, Clock::time_
   j["subarea_cells"] = r.plan.subarea_cells.size();
   j["route_length"] = r.plan.route.size();
   j["mini_cells_covered"] = r.covered;
+  j["driven_mini_cells"] = r.driven_before + r.covered;  // on every route it had
+  j["transit_mini_cells"] = view.transitMiniCells(r);
   j["current"] = r.covered > 0 ? nlohmann::json{r.current.row, r.current.col} : nlohmann::json(nullptr);
   j["replica_digest"] = r.plan.replica_digest;
   return j;
@@ -83,6 +85,7 @@ nlohmann::json reportJson(const FleetView& view, Clock::time_point now) {
   const double mini_m2 = view.mission().grid.geometry().resolution * view.mission().grid.geometry().resolution;
   j["double_covered_mini_cells"] = view.multiplyDrivenMiniCells();
   j["double_covered_m2"] = view.multiplyDrivenMiniCells() * mini_m2;
+  j["transit_mini_cells"] = view.transitMiniCells();
   j["all_finished"] = view.allFinished();
   j["security"] = {{"on", view.security().on},
                    {"refused_participants", view.security().refused_participants},

@@ -128,11 +128,14 @@ void expectComplete(const FleetRun& run) {
 // After a cut or a split: the robots that the winning branch of commits holds dead (one of
 // `sides`: which side wins depends on the dead sets, replan.hpp "Partitions") stop once they hear
 // it (exit 4), the `killed` ones were killed, every other robot finishes (0), the fleet covered
-// every cell, and the double coverage is at most what the stopped robots had left to drive when
-// the fleet last heard them plus the re-plan's own overlap (its bridges through covered cells).
+// every cell, and the double coverage is at most the routes' transit over covered ground plus
+// what the stopped robots drove after the fleet last heard their progress (FleetView::
+// multiplyDrivenMiniCells): a cell two robots drive is either on a route that found it covered,
+// or one of them was a robot cut off from the fleet.
 void expectHealed(const FleetRun& run, const std::vector<std::set<int>>& sides, const std::set<int>& killed = {}) {
   expectComplete(run);
   std::set<int> stopped;
+  int driven_while_dead = 0;
   int left_to_drive = 0;
   for (const auto& replan : run.report["replans"]) {
     if (replan["superseded"]) continue;
@@ -140,10 +143,15 @@ void expectHealed(const FleetRun& run, const std::vector<std::set<int>>& sides, 
     for (std::size_t k = 0; k < dead.size(); ++k) {
       const int id = dead[k];
       if (killed.count(id) != 0 || !stopped.insert(id).second) continue;
+      const int heard = replan["dead_progress"][k].get<int>();
+      for (const auto& r : run.report["robots"]) {
+        if (r["id"] != id) continue;
+        driven_while_dead += std::max(0, r["driven_mini_cells"].get<int>() - heard);
+      }
       std::ifstream route(run.out / ("route-" + std::to_string(id) + ".csv"));
       int lines = -1;  // the header
       for (std::string line; std::getline(route, line);) ++lines;
-      left_to_drive += std::max(0, lines - replan["dead_progress"][k].get<int>());
+      left_to_drive += std::max(0, lines - heard);
     }
   }
   bool one_side = false;
@@ -160,13 +168,15 @@ void expectHealed(const FleetRun& run, const std::vector<std::set<int>>& sides, 
     EXPECT_EQ(code, expected) << "robot " << id << "\n" << run.agentLog(id);
   }
   const int twice = run.report["double_covered_mini_cells"];
-  const int overlap = run.report["verdict"]["overlap"];
-  EXPECT_LE(twice, left_to_drive + 4 * overlap) << run.report["verdict"].dump();
+  const int transit = run.report["transit_mini_cells"];
+  EXPECT_GT(twice, 0) << "a cut robot drives on: some cells are driven twice";
+  EXPECT_LE(twice, transit + driven_while_dead) << run.report.dump();
   std::string ids;
   for (const int id : stopped) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
   std::cout << "[ measured ] complete; robots " << ids << " stopped after the heal; driven twice " << twice
-            << " mini-cells (" << run.report["double_covered_m2"] << " m2); they had " << left_to_drive
-            << " left to drive, the re-plan's overlap " << overlap << " cells\n";
+            << " mini-cells (" << run.report["double_covered_m2"] << " m2): transit over covered ground " << transit
+            << ", the stopped robots drove " << driven_while_dead << " after the fleet last heard them and had "
+            << left_to_drive << " left then\n";
 }
 
 TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopbackWithOrWithoutSecurity) {

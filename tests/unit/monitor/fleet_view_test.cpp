@@ -533,8 +533,12 @@ TEST(FleetView, ANewerEpochReplacesThePlanKeepsWhatWasDrivenAndAnOlderOneIsDropp
   EXPECT_EQ(f.view.coveredMiniCells(), 12);
   f.view.onProgress(progressAt(newer, 3), f.now);  // driven already
   EXPECT_EQ(f.view.coveredMiniCells(), 12);
+  EXPECT_EQ(f.view.transitMiniCells(f.view.robots()[0]), 3);  // the new route over covered ground
+  EXPECT_EQ(f.view.multiplyDrivenMiniCells(), 3);
   f.view.onProgress(progressAt(newer, 10), f.now);  // two new mini-cells
   EXPECT_EQ(f.view.coveredMiniCells(), 14);
+  EXPECT_EQ(f.view.transitMiniCells(), 8);
+  EXPECT_EQ(f.view.multiplyDrivenMiniCells(), 8);
 }
 
 TEST(FleetView, ProgressOvertakenByANewerOneIsIgnored) {

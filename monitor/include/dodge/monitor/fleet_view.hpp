@@ -75,6 +75,9 @@ struct RobotView {
   bool came_back = false;  // heard again after it was declared dead (it takes no cells)
   // Mini-cells driven on routes an accepted newer plan replaced (the timeline counts all).
   std::uint32_t driven_before = 0;
+  // Per mini-cell of plan.route: 1 where someone had driven it already when the plan arrived (a
+  // re-plan's way over covered ground to the robot's new cells). FleetView::transitMiniCells.
+  std::vector<std::uint8_t> pre_driven;
 };
 
 // What happened when, for the report's timeline.
@@ -151,9 +154,15 @@ class FleetView {
   bool complete() const { return covered_mini_cells_ == coverableMiniCells(); }
   // How many robots drove mini-cell `m` along their current routes (0 outside the grid).
   int driveCount(map::MiniCell m) const;
-  // Mini-cells driven by two robots or more (a re-plan after a death, a partition's two sides):
-  // the fleet's double coverage.
+  // Mini-cells driven twice or more (a re-plan after a death, a partition's two sides): the
+  // fleet's double coverage. Each is either transit (below) or a cell that a robot the fleet
+  // had declared dead drove after the fleet last heard its progress, while another drove it too.
   int multiplyDrivenMiniCells() const;
+  // Of `robot`'s current route, the driven mini-cells that were covered already when its plan
+  // arrived: its way over covered ground (a re-plan's transit to its new cells).
+  int transitMiniCells(const RobotView& robot) const;
+  // transitMiniCells over every robot.
+  int transitMiniCells() const;
   // The index of the robot that drove mini-cell `m` first, on any of its routes; -1 for none.
   int firstDriver(map::MiniCell m) const;
   // Every robot has said it is done, or has driven its whole route.
