@@ -9,6 +9,9 @@
   Peers are on other computers, and a daemon killed while it holds a shared-memory lock would
   make a monitor or tool on the same computer abort (loopback.xml says more). Discovery is Fast
   DDS's default SPDP over multicast, so robots on one LAN find each other without a peer list.
+  With DDS Security (a mission's security: section) list every robot's and the monitor's address
+  as initial peers too (an <initialPeersList> after </discovery_config>): over multicast alone a
+  pair of robots stayed unauthenticated in 2 of 3 drills (README "DDS Security").
   Select it on each robot with
     FASTRTPS_DEFAULT_PROFILES_FILE=/path/to/configs/dds/lan.xml
   (Fast DDS 2.9 reads only that variable) or dodge-agent --dds-profile, and the same domain id
