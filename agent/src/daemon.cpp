@@ -76,6 +76,9 @@ std::uint64_t newIncarnation() {
 
 // How long a robot that leaves waits for its last reliable messages to be acknowledged.
 constexpr std::chrono::milliseconds kFlushTimeout{2000};
+// How long a joining robot stays unheard while its choices are not matched with every peer
+// (DdsNode::holdJoiningHeartbeatsUntilMatched): a lost discovery sample is repaired in about 1 s.
+constexpr std::chrono::milliseconds kJoinHoldLimit{3000};
 
 std::string idList(const std::vector<int>& ids) {
   std::string s;
@@ -111,6 +114,7 @@ class AgentRun {
     node_.setLogSink([this](std::string_view line) { log_.line(me_ + std::string(line)); });
     node_.keepBeating(std::chrono::milliseconds(mission_.timing.heartbeat_period_ms),
                       std::chrono::milliseconds(10 * mission_.timing.dead_after_ms));
+    node_.holdJoiningHeartbeatsUntilMatched(static_cast<int>(mission_.robots.size()) - 1, kJoinHoldLimit);
     robot_.setLogSink([this](std::string_view line) { log_.line(line); });
     std::ostringstream hello;
     hello << me_ << "mission " << mission_.source << " (hash " << std::hex << hash_ << std::dec << "), "
@@ -195,6 +199,12 @@ class AgentRun {
   // exit status when the run ends here.
   std::optional<int> onPhaseChange(Clock::time_point now) {
     phase_ = robot_.phase();
+    if (phase_ != RobotPhase::joining && !logged_hold_) {
+      logged_hold_ = true;
+      log_.line(me_ + "joining heartbeats held " + std::to_string(node_.heldBeats()) + " times until " +
+                (node_.matchedAllPeers() ? "the choices topic was matched with every peer"
+                                         : "the limit (" + std::to_string(kJoinHoldLimit.count()) + " ms) without every peer matched"));
+    }
     if (phase_ == RobotPhase::planning && !logged_matching_) {
       // Heard (heartbeats) is not matched: on a lossy network the choices endpoints of some peers
       // may still be in discovery, and their first choices wait for it.
@@ -287,6 +297,7 @@ class AgentRun {
   std::optional<Clock::time_point> finished_at_;
   std::optional<std::uint32_t> route_epoch_;  // of the route last written
   bool logged_matching_ = false;
+  bool logged_hold_ = false;
   SecurityRefusals refused_;  // as last logged
   Clock::time_point refusals_logged_at_{};
 };

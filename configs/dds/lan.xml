@@ -10,7 +10,7 @@
   make a monitor or tool on the same computer abort (loopback.xml says more). Discovery is Fast
   DDS's default SPDP over multicast, so robots on one LAN find each other without a peer list.
   With DDS Security (a mission's security: section) list every robot's and the monitor's address
-  as initial peers too (an <initialPeersList> after </discovery_config>): over multicast alone a
+  as initial peers too (an initialPeersList after the discovery_config): over multicast alone a
   pair of robots stayed unauthenticated in 2 of 3 drills (README "DDS Security").
   Select it on each robot with
     FASTRTPS_DEFAULT_PROFILES_FILE=/path/to/configs/dds/lan.xml

@@ -28,7 +28,8 @@ using dodge::testing_support::Fleet;
 using dodge::testing_support::testMission;
 using namespace std::chrono_literals;
 
-// Domains 200..219 (fleet_test takes 1..99, dds_smoke_test 100..199).
+// Domains 200..219, a share of ros_path_test's (the lock keeps tests apart; fleet_test takes
+// 1..99, dds_smoke_test 100..199).
 int domainId() {
   static const int id = dodge::testing_support::lockDdsDomain(200, 20);
   return id;

@@ -354,6 +354,24 @@ struct DdsNode::Impl {
   bool beacon_stop = false;
   std::atomic<std::uint64_t> beacon_beats{0};
   std::thread beacon;
+  // holdJoiningHeartbeatsUntilMatched: the peers to wait for (0: no hold), and whether they are.
+  int hold_for_peers = 0;
+  std::chrono::milliseconds hold_limit{0};
+  std::optional<std::chrono::steady_clock::time_point> first_held;
+  std::atomic<bool> matched_all{false};
+  std::uint64_t held_beats = 0;
+
+  // The choices topic is matched both ways with `hold_for_peers` others (this node's own writer
+  // and reader match each other too).
+  bool choicesMatched() {
+    if (matched_all.load()) return true;
+    dds::PublicationMatchedStatus written;
+    writers[static_cast<std::size_t>(Writer::choices)]->get_publication_matched_status(written);
+    dds::SubscriptionMatchedStatus read;
+    choice_reader->get_subscription_matched_status(read);
+    if (written.current_count >= hold_for_peers + 1 && read.current_count >= hold_for_peers + 1) matched_all = true;
+    return matched_all.load();
+  }
 
   ~Impl() {
     if (beacon.joinable()) {
@@ -497,6 +515,15 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
 DdsNode::~DdsNode() = default;
 
 void DdsNode::publish(const Heartbeat& message) {
+  Impl& d = *impl_;
+  if (d.hold_for_peers > 0 && message.state == heartbeat_state::kJoining && !d.choicesMatched()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!d.first_held) d.first_held = now;
+    if (now - *d.first_held < d.hold_limit) {
+      ++d.held_beats;
+      return;
+    }
+  }
   impl_->write<msg::Heartbeat>(Writer::heartbeats, message);
   std::lock_guard lock(impl_->beat_mutex);
   impl_->last_beat = toIdl<msg::Heartbeat>(message);
@@ -518,6 +545,15 @@ void DdsNode::keepBeating(std::chrono::milliseconds period, std::chrono::millise
     }
   });
 }
+
+void DdsNode::holdJoiningHeartbeatsUntilMatched(int peers, std::chrono::milliseconds limit) {
+  if (impl_->role != DdsRole::robot) throw DdsError("dds: only a robot's node holds its heartbeats");
+  impl_->hold_for_peers = std::max(0, peers);
+  impl_->hold_limit = limit;
+}
+
+std::uint64_t DdsNode::heldBeats() const { return impl_->held_beats; }
+bool DdsNode::matchedAllPeers() const { return impl_->hold_for_peers == 0 || impl_->matched_all.load(); }
 
 std::uint64_t DdsNode::beaconBeats() const { return impl_->beacon_beats.load(std::memory_order_relaxed); }
 void DdsNode::publish(const NodeChoice& message) { impl_->write<msg::NodeChoice>(Writer::choices, message); }

@@ -1,0 +1,74 @@
+// DdsNode's own behaviour between two real participants on loopback: a joining robot is not
+// heard until its choices are matched with its peers (holdJoiningHeartbeatsUntilMatched).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <optional>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "dds_domain.hpp"
+#include "dodge/agent/dds_node.hpp"
+
+namespace {
+
+using dodge::agent::DdsNode;
+using dodge::agent::DdsRole;
+using dodge::agent::Heartbeat;
+using dodge::agent::Message;
+using namespace std::chrono_literals;
+namespace heartbeat_state = dodge::agent::heartbeat_state;
+
+// Domains 220..232 (the others are taken by the other system tests).
+int domainId() {
+  static const int id = dodge::testing_support::lockDdsDomain(220, 13);
+  return id;
+}
+
+DdsNode robot(int id) {
+  return DdsNode(domainId(), "robot " + std::to_string(id), DdsRole::robot,
+                 dodge::agent::selectDdsProfile(std::nullopt, dodge::agent::defaultLoopbackProfile()));
+}
+
+// Beats as robot `from` every 20 ms for up to `within`; true once `to` has received one.
+bool heardWithin(DdsNode& from, DdsNode& to, std::uint32_t id, std::uint8_t state, std::chrono::milliseconds within) {
+  std::vector<Message> inbox;
+  const auto end = std::chrono::steady_clock::now() + within;
+  std::uint64_t sequence = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    from.publish(Heartbeat{.robot_id = id, .incarnation = 7, .sequence_number = ++sequence, .state = state});
+    inbox.clear();
+    to.wait(inbox, 20ms);
+    for (const Message& m : inbox) {
+      if (const auto* beat = std::get_if<Heartbeat>(&m); beat != nullptr && beat->robot_id == id) return true;
+    }
+  }
+  return false;
+}
+
+TEST(DdsNode, AJoiningRobotIsHeardOnlyOnceItsChoicesAreMatchedWithItsPeers) {
+  DdsNode a = robot(0);
+  // Two peers expected, one there: a's joining beats are held for the whole limit...
+  a.holdJoiningHeartbeatsUntilMatched(2, 1500ms);
+  DdsNode b = robot(1);
+  EXPECT_FALSE(heardWithin(a, b, 0, heartbeat_state::kJoining, 1000ms));
+  EXPECT_GT(a.heldBeats(), 0U);
+  EXPECT_FALSE(a.matchedAllPeers());
+  // ...while any other state goes out at once.
+  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kPlanning, 2000ms));
+  // After the limit, joining beats go out too, though a peer is missing.
+  std::this_thread::sleep_for(600ms);
+  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kJoining, 2000ms));
+}
+
+TEST(DdsNode, TheHoldEndsWhenEveryPeerIsMatched) {
+  DdsNode a = robot(0);
+  a.holdJoiningHeartbeatsUntilMatched(1, 60s);
+  DdsNode b = robot(1);
+  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kJoining, 5000ms));
+  EXPECT_TRUE(a.matchedAllPeers());
+}
+
+}  // namespace
