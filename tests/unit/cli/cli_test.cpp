@@ -191,12 +191,44 @@ TEST(Cli, UsageErrorsNameTheOption) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command : {"plan", "terrain", "bench", "mission", "train"}) {
+  for (const char* command : {"plan", "terrain", "bench", "mission", "train", "security"}) {
     const Result r = dodge({command, "--help"});
     EXPECT_EQ(r.status, 0);
     EXPECT_EQ(r.out.rfind("usage: dodge ", 0), 0U) << r.out;
   }
   EXPECT_EQ(dodge({"--help"}).status, 0);
+}
+
+// dodge security init writes a folder that check accepts, for a mission's robots or for N;
+// dodge mission --security turns it on in a mission; mistakes are named.
+TEST(Cli, SecurityInitWritesFilesThatCheckAndAMissionCanUse) {
+  TempDir dir;
+  const std::string out = dir.file("security");
+  const std::string yard = std::string(DODGE_CONFIGS_DIR) + "/missions/yard-4.yaml";
+  const Result init = dodge({"security", "init", "--mission", yard, "--out", out, "--days", "30"});
+  ASSERT_EQ(init.status, 0) << init.err;
+  EXPECT_NE(init.out.find("fleet CA, 4 robot identities and the monitor's, valid 30 days"), std::string::npos) << init.out;
+  for (const char* identity : {"robot-0", "robot-3", "monitor"}) {
+    const Result check = dodge({"security", "check", "--dir", out, "--identity", identity});
+    EXPECT_EQ(check.status, 0) << check.err;
+  }
+  const Result stranger = dodge({"security", "check", "--dir", out, "--identity", "robot-4"});
+  EXPECT_EQ(stranger.status, 1);
+  EXPECT_NE(stranger.err.find(out + "/robot-4/cert.pem: expected a PEM certificate, found no file"), std::string::npos) << stranger.err;
+  const Result again = dodge({"security", "init", "--robots", "2", "--out", out});
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.err.find("an existing CA is never overwritten"), std::string::npos) << again.err;
+  const Result neither = dodge({"security", "init", "--out", dir.file("other")});
+  EXPECT_EQ(neither.status, 2);
+  EXPECT_NE(neither.err.find("expected one of --robots N, --mission FILE, found neither"), std::string::npos) << neither.err;
+  EXPECT_EQ(dodge({"security", "sign"}).status, 2);
+
+  const std::string mission = dir.file("secured.yaml");
+  ASSERT_EQ(dodge({"mission", "--base", yard, "--security", out, "--out", mission}).status, 0);
+  EXPECT_NE(slurp(mission).find("security: {dir: \"" + out + "\"}"), std::string::npos) << slurp(mission);
+  const std::string open = dir.file("open.yaml");
+  ASSERT_EQ(dodge({"mission", "--base", mission, "--no-security", "--out", open}).status, 0);
+  EXPECT_EQ(slurp(open).find("security:"), std::string::npos) << slurp(open);
 }
 
 // The help texts come from the planner registry: every planner with its summary, every option
