@@ -10,6 +10,7 @@
 //   dds-churn-node --domain D --id K [--seconds S]
 
 #include <csignal>
+#include <cstdlib>
 #include <chrono>
 #include <cstdint>
 #include <iostream>
@@ -89,7 +90,13 @@ int main(int argc, char** argv) {
       }
     }
     node.flush(std::chrono::milliseconds(500));
-    return 0;
+    // Ends without deleting the participant: Fast DDS 2.9 hung deleting a reliable writer with a
+    // long history (the event thread looping in StatefulWriter::add_gaps_for_holes_in_history_
+    // with the writer's lock, the deleting thread waiting for it) in about 1 of 3 drills, after 50
+    // restarts of a peer whose readers never acknowledged. What was written is flushed above;
+    // the drill is about kills and restarts, the peers see this one's lease end.
+    std::cout.flush();
+    std::_Exit(0);
   } catch (const std::exception& e) {
     std::cerr << "dds-churn-node: " << e.what() << "\n";
     return 1;

@@ -474,7 +474,9 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
     impl_->participant_listener = std::make_unique<SecurityListener>(*impl_->authenticated);
     impl_->summary += "; DDS Security on as " + security->identity;
   }
-  impl_->participant = factory->create_participant(domain, qos, impl_->participant_listener.get(), dds::StatusMask::none());
+  impl_->participant = impl_->participant_listener
+                           ? factory->create_participant(domain, qos, impl_->participant_listener.get(), dds::StatusMask::none())
+                           : factory->create_participant(domain, qos);
   if (impl_->participant == nullptr) {
     throw DdsError("dds: cannot create a participant on domain " + std::to_string(domain) +
                    (security ? " with DDS Security (Fast DDS refused the security files or plugins)" : ""));
