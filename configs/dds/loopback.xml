@@ -83,11 +83,14 @@
          choices counting lazy ones; 20000 leaves room for re-planning epochs. KEEP_ALL drops
          silently beyond max_samples, so the limit is explicit and resource limits agree with
          it (one instance: the topics have no key). The log is replayed to late joiners only
-         while its writer lives. The writer's heartbeat lets a reader notice a lost sample; every 10 ms,
+         while its writer lives. The writer's heartbeat lets a reader notice a lost sample; every 5 ms,
          with the reader answering a heartbeat and the writer a NACK at once (no response
-         delay), a lost choice is repaired in about 10 ms: with 10% packet loss a 361-turn plan
-         took 17.3 s at 100 ms, 7.4 s at 20 ms, 4.2 s at 10 ms against 2.2 s without loss
-         (README "The fleet on a network").
+         delay), a lost choice is repaired in about 5 ms: with 10% packet loss a 361-turn plan
+         took 17.3 s at 100 ms, 7.4 s at 20 ms and 4.2-7.0 s at 10 ms (the longest "planned
+         in"); with the joining hold, the shortest took 2.3-3.6 s at 10 ms and 1.9-3.5 s
+         (median 2.1 s) at 5 ms, against 1.4-1.6 s without loss (README "The fleet on a
+         network"). Fast DDS sends periodic
+         heartbeats only while a reader has not acknowledged everything.
          Data sharing is off on every endpoint: it is shared memory too. -->
     <data_writer profile_name="dodge_log_writer">
       <topic>
@@ -115,7 +118,7 @@
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>10000000</nanosec>
+          <nanosec>5000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>

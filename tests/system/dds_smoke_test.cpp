@@ -378,7 +378,7 @@ TEST_P(DdsSmoke, ChoiceReachesReaderAndLateJoiner) {
   EXPECT_EQ(wq.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(wq.history().kind, dds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(wq.resource_limits().max_samples, 20000);
-  EXPECT_EQ(wq.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 10000000));
+  EXPECT_EQ(wq.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 5000000));
   EXPECT_EQ(wq.data_sharing().kind(), GetParam() == Transports::kProfile ? dds::OFF : dds::AUTO);
   EXPECT_EQ(reader->get_qos().history().kind, dds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(reader->get_qos().resource_limits().max_samples, 20000);
