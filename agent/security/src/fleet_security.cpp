@@ -29,29 +29,25 @@ namespace {
 
 // --- OpenSSL handles -------------------------------------------------------------------------
 
-struct BioFree {
-  void operator()(BIO* b) const { BIO_free_all(b); }
+// Frees an OpenSSL object with its own free function.
+template <auto free_fn>
+struct Freer {
+  template <typename T>
+  void operator()(T* p) const { free_fn(p); }
 };
-struct X509Free {
-  void operator()(X509* x) const { X509_free(x); }
-};
-struct KeyFree {
-  void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); }
-};
-struct StoreFree {
-  void operator()(X509_STORE* s) const { X509_STORE_free(s); }
-};
-struct Pkcs7Free {
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-};
-struct ExtFree {
-  void operator()(X509_EXTENSION* e) const { X509_EXTENSION_free(e); }
-};
-using Bio = std::unique_ptr<BIO, BioFree>;
-using Cert = std::unique_ptr<X509, X509Free>;
-using Key = std::unique_ptr<EVP_PKEY, KeyFree>;
-using Store = std::unique_ptr<X509_STORE, StoreFree>;
-using Pkcs7 = std::unique_ptr<PKCS7, Pkcs7Free>;
+using Bio = std::unique_ptr<BIO, Freer<BIO_free_all>>;
+using Cert = std::unique_ptr<X509, Freer<X509_free>>;
+using Key = std::unique_ptr<EVP_PKEY, Freer<EVP_PKEY_free>>;
+using Store = std::unique_ptr<X509_STORE, Freer<X509_STORE_free>>;
+using Pkcs7 = std::unique_ptr<PKCS7, Freer<PKCS7_free>>;
+using Extension = std::unique_ptr<X509_EXTENSION, Freer<X509_EXTENSION_free>>;
+
+// What a memory BIO holds.
+std::string contents(BIO* bio) {
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(bio, &data);
+  return std::string(data, static_cast<std::size_t>(n));
+}
 
 // OpenSSL's own reason for the last failure, for the end of a message ("" when none).
 std::string opensslReason() {
@@ -102,9 +98,7 @@ Key readPrivateKey(const fs::path& file) {
 std::string utcText(const ASN1_TIME* time) {
   Bio bio(BIO_new(BIO_s_mem()));
   ASN1_TIME_print(bio.get(), time);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return contents(bio.get());
 }
 
 // Fails unless `cert` is valid at `now`.
@@ -145,9 +139,7 @@ std::string verifySigned(const fs::path& file, X509* ca, const fs::path& ca_file
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1) {
     fail(file, "expected a document signed by the CA of " + ca_file.string() + ", found another signature" + opensslReason());
   }
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return contents(out.get());
 }
 
 // --- writing ---------------------------------------------------------------------------------
@@ -162,7 +154,7 @@ void addExtension(X509* cert, X509* issuer, int nid, const char* value) {
   X509V3_CTX ctx;
   X509V3_set_ctx_nodb(&ctx);
   X509V3_set_ctx(&ctx, issuer, cert, nullptr, nullptr, 0);
-  std::unique_ptr<X509_EXTENSION, ExtFree> ext(X509V3_EXT_conf_nid(nullptr, &ctx, nid, value));
+  Extension ext(X509V3_EXT_conf_nid(nullptr, &ctx, nid, value));
   if (!ext || X509_add_ext(cert, ext.get(), -1) != 1) {
     throw SecurityError(std::string("security: cannot add the extension ") + value + opensslReason());
   }
@@ -200,17 +192,13 @@ Cert newCertificate(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY
 std::string pemOf(X509* cert) {
   Bio bio(BIO_new(BIO_s_mem()));
   PEM_write_bio_X509(bio.get(), cert);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return contents(bio.get());
 }
 
 std::string pemOf(EVP_PKEY* key) {
   Bio bio(BIO_new(BIO_s_mem()));
   PEM_write_bio_PrivateKey(bio.get(), key, nullptr, nullptr, 0, nullptr, nullptr);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return contents(bio.get());
 }
 
 // `xml` signed by the CA as `openssl smime -sign -text` writes it (detached, clear text).
@@ -223,9 +211,7 @@ std::string signedOf(const std::string& xml, X509* ca, EVP_PKEY* ca_key) {
   if (SMIME_write_PKCS7(out.get(), p7.get(), in.get(), kFlags) != 1) {
     throw SecurityError("security: cannot write a signed document" + opensslReason());
   }
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return contents(out.get());
 }
 
 // Writes `bytes` to `file`, readable by its owner only when `secret`.
@@ -348,7 +334,7 @@ void checkIdentityFiles(const IdentityFiles& files, std::string_view identity, C
   }
   {
     Store store = storeOf(ca.get());
-    std::unique_ptr<X509_STORE_CTX, decltype(&X509_STORE_CTX_free)> ctx(X509_STORE_CTX_new(), X509_STORE_CTX_free);
+    std::unique_ptr<X509_STORE_CTX, Freer<X509_STORE_CTX_free>> ctx(X509_STORE_CTX_new());
     X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
     X509_VERIFY_PARAM_set_time(X509_STORE_CTX_get0_param(ctx.get()), Clock::to_time_t(now));
     if (X509_verify_cert(ctx.get()) != 1) {
