@@ -77,8 +77,15 @@ std::uint64_t newIncarnation() {
 // How long a robot that leaves waits for its last reliable messages to be acknowledged.
 constexpr std::chrono::milliseconds kFlushTimeout{2000};
 // How long a joining robot stays unheard while its choices are not matched with every peer
-// (DdsNode::holdJoiningHeartbeatsUntilMatched): a lost discovery sample is repaired in about 1 s.
-constexpr std::chrono::milliseconds kJoinHoldLimit{3000};
+// (DdsNode::holdJoiningHeartbeatsUntilMatched), at most a third of timing.start_timeout_s. Fast
+// DDS repairs a lost discovery sample about once a second: with 10% loss robots matched after
+// about 1.2, 2.2 or 3.2 s, and at 3 s one to three robots of eight gave up in 4 of 4 runs, and the
+// fleet then waited 0.7-1.8 s mid-plan for one of their first choices.
+constexpr std::chrono::milliseconds kJoinHoldLimit{10000};
+
+std::chrono::milliseconds joinHoldLimit(const config::Mission& mission) {
+  return std::min(kJoinHoldLimit, std::chrono::milliseconds(mission.timing.start_timeout_s * 1000 / 3));
+}
 
 std::string idList(const std::vector<int>& ids) {
   std::string s;
@@ -114,7 +121,7 @@ class AgentRun {
     node_.setLogSink([this](std::string_view line) { log_.line(me_ + std::string(line)); });
     node_.keepBeating(std::chrono::milliseconds(mission_.timing.heartbeat_period_ms),
                       std::chrono::milliseconds(10 * mission_.timing.dead_after_ms));
-    node_.holdJoiningHeartbeatsUntilMatched(static_cast<int>(mission_.robots.size()) - 1, kJoinHoldLimit);
+    node_.holdJoiningHeartbeatsUntilMatched(static_cast<int>(mission_.robots.size()) - 1, joinHoldLimit(mission_));
     robot_.setLogSink([this](std::string_view line) { log_.line(line); });
     std::ostringstream hello;
     hello << me_ << "mission " << mission_.source << " (hash " << std::hex << hash_ << std::dec << "), "
@@ -143,6 +150,12 @@ class AgentRun {
       const auto now = Clock::now();
       for (const Message& m : inbox_) robot_.receive(m, now);
       robot_.tick(now);
+      if (!logged_hold_ && node_.holdOver()) {
+        logged_hold_ = true;
+        log_.line(me_ + "heartbeats held " + std::to_string(node_.heldBeats()) + " times until " +
+                  (node_.matchedAllPeers() ? "the choices topic was matched with every peer"
+                                           : "the limit (" + std::to_string(joinHoldLimit(mission_).count()) + " ms) without every peer matched"));
+      }
       if (robot_.phase() != phase_) {
         if (const auto status = onPhaseChange(now)) return *status;
       }
@@ -199,12 +212,6 @@ class AgentRun {
   // exit status when the run ends here.
   std::optional<int> onPhaseChange(Clock::time_point now) {
     phase_ = robot_.phase();
-    if (phase_ != RobotPhase::joining && !logged_hold_) {
-      logged_hold_ = true;
-      log_.line(me_ + "joining heartbeats held " + std::to_string(node_.heldBeats()) + " times until " +
-                (node_.matchedAllPeers() ? "the choices topic was matched with every peer"
-                                         : "the limit (" + std::to_string(kJoinHoldLimit.count()) + " ms) without every peer matched"));
-    }
     if (phase_ == RobotPhase::planning && !logged_matching_) {
       // Heard (heartbeats) is not matched: on a lossy network the choices endpoints of some peers
       // may still be in discovery, and their first choices wait for it.

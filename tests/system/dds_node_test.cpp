@@ -50,24 +50,30 @@ bool heardWithin(DdsNode& from, DdsNode& to, std::uint32_t id, std::uint8_t stat
 
 TEST(DdsNode, AJoiningRobotIsHeardOnlyOnceItsChoicesAreMatchedWithItsPeers) {
   DdsNode a = robot(0);
-  // Two peers expected, one there: a's joining beats are held for the whole limit...
-  a.holdJoiningHeartbeatsUntilMatched(2, 1500ms);
+  // Two peers expected, one there: a's beats are held for the whole limit, joining ones and
+  // planning ones alike (a robot that has heard its peers plans before they hear it)...
+  a.holdJoiningHeartbeatsUntilMatched(2, 2000ms);
   DdsNode b = robot(1);
-  EXPECT_FALSE(heardWithin(a, b, 0, heartbeat_state::kJoining, 1000ms));
+  EXPECT_FALSE(heardWithin(a, b, 0, heartbeat_state::kJoining, 600ms));
+  EXPECT_FALSE(heardWithin(a, b, 0, heartbeat_state::kPlanning, 600ms));
   EXPECT_GT(a.heldBeats(), 0U);
+  EXPECT_FALSE(a.holdOver());
   EXPECT_FALSE(a.matchedAllPeers());
-  // ...while any other state goes out at once.
-  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kPlanning, 2000ms));
-  // After the limit, joining beats go out too, though a peer is missing.
-  std::this_thread::sleep_for(600ms);
+  // ...but a leaving one is not (it is the last word of a robot that stops).
+  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kLeaving, 2000ms));
+  // After the limit every beat goes out, though a peer is missing.
+  std::this_thread::sleep_for(1000ms);
   EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kJoining, 2000ms));
+  EXPECT_TRUE(a.holdOver());
+  EXPECT_FALSE(a.matchedAllPeers());
 }
 
 TEST(DdsNode, TheHoldEndsWhenEveryPeerIsMatched) {
   DdsNode a = robot(0);
   a.holdJoiningHeartbeatsUntilMatched(1, 60s);
   DdsNode b = robot(1);
-  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kJoining, 5000ms));
+  EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kPlanning, 5000ms));
+  EXPECT_TRUE(a.holdOver());
   EXPECT_TRUE(a.matchedAllPeers());
 }
 

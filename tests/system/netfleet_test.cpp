@@ -210,14 +210,21 @@ TEST(NetFleet, EightRobotsInNamespacesOfTheirOwnPlanWhatTheyPlanOverLoopbackWith
             << lan.planAndJoinSeconds() << " s) without\n";
 }
 
-TEST(NetFleet, TenPercentLossCompletesWithoutAFalseDeath) {
+TEST(NetFleet, TenPercentLossCompletesWithoutAFalseDeathWithinTwiceThePlanTimeWithoutLoss) {
+  FleetRun clean;
+  runFleet(clean, {});
+  expectComplete(clean);
   FleetRun run;
   runFleet(run, {"--loss", "10"});
   expectComplete(run);
   EXPECT_EQ(run.falseDeaths(), 0) << run.logs();
   for (const auto& [id, code] : run.exits) EXPECT_EQ(code, 0) << "robot " << id;
+  EXPECT_EQ(run.digests(), clean.digests()) << run.logs();
+  // The bound, with half a second for a loaded machine (as the LAN test above has).
+  EXPECT_LE(run.planSeconds(), 2.0 * clean.planSeconds() + 0.5) << run.logs();
   std::cout << "[ measured ] 10% loss: plan time " << run.planSeconds() << " s (" << run.planAndJoinSeconds()
-            << " s with the last robot's discovery), false deaths " << run.falseDeaths() << "\n";
+            << " s with the last robot's discovery) against " << clean.planSeconds() << " s without loss, false deaths "
+            << run.falseDeaths() << "\n";
 }
 
 TEST(NetFleet, ThirtyPercentLossCompletesAndEveryRobotDeclaredDeadIsReplanned) {

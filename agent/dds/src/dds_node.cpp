@@ -359,7 +359,8 @@ struct DdsNode::Impl {
   std::chrono::milliseconds hold_limit{0};
   std::optional<std::chrono::steady_clock::time_point> first_held;
   std::atomic<bool> matched_all{false};
-  std::uint64_t held_beats = 0;
+  std::atomic<bool> hold_over{false};  // matched, or the limit passed: beats go out from then on
+  std::atomic<std::uint64_t> held_beats{0};
 
   // The choices topic is matched both ways with `hold_for_peers` others (this node's own writer
   // and reader match each other too).
@@ -518,13 +519,17 @@ DdsNode::~DdsNode() = default;
 
 void DdsNode::publish(const Heartbeat& message) {
   Impl& d = *impl_;
-  if (d.hold_for_peers > 0 && message.state == heartbeat_state::kJoining && !d.choicesMatched()) {
+  // Every state is held, not only joining: a robot that has heard every peer moves on to planning
+  // while its own endpoints may still be unmatched, and its first planning beat would let the
+  // fleet start (a choice of round 1 then reached two robots 0.5 and 1.5 s late, with 10% loss).
+  if (d.hold_for_peers > 0 && !d.hold_over && message.state != heartbeat_state::kLeaving) {
     const auto now = std::chrono::steady_clock::now();
     if (!d.first_held) d.first_held = now;
-    if (now - *d.first_held < d.hold_limit) {
+    if (!d.choicesMatched() && now - *d.first_held < d.hold_limit) {
       ++d.held_beats;
       return;
     }
+    d.hold_over = true;
   }
   impl_->write<msg::Heartbeat>(Writer::heartbeats, message);
   std::lock_guard lock(impl_->beat_mutex);
@@ -554,7 +559,8 @@ void DdsNode::holdJoiningHeartbeatsUntilMatched(int peers, std::chrono::millisec
   impl_->hold_limit = limit;
 }
 
-std::uint64_t DdsNode::heldBeats() const { return impl_->held_beats; }
+std::uint64_t DdsNode::heldBeats() const { return impl_->held_beats.load(); }
+bool DdsNode::holdOver() const { return impl_->hold_for_peers == 0 || impl_->hold_over.load(); }
 bool DdsNode::matchedAllPeers() const { return impl_->hold_for_peers == 0 || impl_->matched_all.load(); }
 
 std::uint64_t DdsNode::beaconBeats() const { return impl_->beacon_beats.load(std::memory_order_relaxed); }
