@@ -3,9 +3,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "dodge/agent/choice_policy.hpp"
 #include "dodge/agent/dds_node.hpp"
@@ -101,9 +106,9 @@ namespace {
 // them, and the steps of its loop. runAgent below drives it.
 class AgentRun {
  public:
-  AgentRun(const AgentOptions& options, std::ostream& out)
+  AgentRun(const AgentOptions& options, TimedLog& log)
       : options_(options),
-        log_(out),
+        log_(log),
         mission_(config::loadMission(options.mission)),
         hash_(config::missionHash(mission_)),
         loaded_(loadChecked(mission_, options.id)),
@@ -291,7 +296,7 @@ class AgentRun {
   }
 
   const AgentOptions& options_;
-  TimedLog log_;
+  TimedLog& log_;
   const config::Mission mission_;
   const std::uint64_t hash_;
   const std::shared_ptr<const policy::LoadedPolicy> loaded_;
@@ -311,9 +316,54 @@ class AgentRun {
 
 }  // namespace
 
+namespace {
+
+// How long the DDS teardown may take once the run is over. Fast DDS 2.9 sometimes never finishes
+// deleting a participant: the event thread loops in StatefulWriter::add_gaps_for_holes_in_history_
+// holding the writer's lock while the deleting thread waits for it (seen with gdb in
+// dds-churn-node, and as a robot declared dead in a split drill that logged "leaving" and was
+// still running 16 s later). Everything that matters is done by then: routes written, the last
+// reliable messages flushed, leaving announced; peers see the lease end instead.
+constexpr std::chrono::milliseconds kTeardownLimit{3000};
+
+// Ends the process with `status` when it is not cancelled within `limit`.
+class TeardownWatchdog {
+ public:
+  TeardownWatchdog(std::chrono::milliseconds limit, int status, TimedLog& log, std::string me)
+      : thread_([this, limit, status, &log, me = std::move(me)] {
+          std::unique_lock lock(mutex_);
+          if (wake_.wait_for(lock, limit, [this] { return done_; })) return;
+          log.line(me + "DDS teardown not finished after " + std::to_string(limit.count()) +
+                   " ms (a Fast DDS 2.9 hang deleting a writer); exiting without it");
+          std::_Exit(status);
+        }) {}
+  TeardownWatchdog(const TeardownWatchdog&) = delete;
+  TeardownWatchdog& operator=(const TeardownWatchdog&) = delete;
+  ~TeardownWatchdog() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::thread thread_;  // last: started once the members it uses exist
+};
+
+}  // namespace
+
 int runAgent(const AgentOptions& options, const std::atomic<int>& stop_signal, std::ostream& out) {
-  AgentRun run(options, out);
-  return run.run(stop_signal);
+  TimedLog log(out);
+  auto run = std::make_unique<AgentRun>(options, log);
+  const int status = run->run(stop_signal);
+  TeardownWatchdog watchdog(kTeardownLimit, status, log, "robot " + std::to_string(options.id) + ": ");
+  run.reset();
+  return status;
 }
 
 }  // namespace dodge::agent

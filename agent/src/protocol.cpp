@@ -344,6 +344,7 @@ void Protocol::apply(int robot, int node) {
 void Protocol::drain() {
   if (state_ == ProtocolState::joining) {
     if (!std::all_of(peers_.begin(), peers_.end(), [](const Peer& p) { return p.heard; })) return;
+    if (!transport_->readyToPlan()) return;
     state_ = ProtocolState::planning;
     log("every robot of " + mission_->source + " heard: planning");
   }

@@ -357,13 +357,21 @@ struct DdsNode::Impl {
   // holdJoiningHeartbeatsUntilMatched: the peers to wait for (0: no hold), and whether they are.
   int hold_for_peers = 0;
   std::chrono::milliseconds hold_limit{0};
-  std::optional<std::chrono::steady_clock::time_point> first_held;
+  std::chrono::steady_clock::time_point hold_began{};
   std::atomic<bool> matched_all{false};
   std::atomic<bool> hold_over{false};  // matched, or the limit passed: beats go out from then on
   std::atomic<std::uint64_t> held_beats{0};
 
   // The choices topic is matched both ways with `hold_for_peers` others (this node's own writer
   // and reader match each other too).
+  // True while the hold lasts: not matched, and the limit not passed since it began.
+  bool holding() {
+    if (hold_for_peers == 0 || hold_over.load()) return false;
+    if (!choicesMatched() && std::chrono::steady_clock::now() - hold_began < hold_limit) return true;
+    hold_over = true;
+    return false;
+  }
+
   bool choicesMatched() {
     if (matched_all.load()) return true;
     dds::PublicationMatchedStatus written;
@@ -519,17 +527,11 @@ DdsNode::~DdsNode() = default;
 
 void DdsNode::publish(const Heartbeat& message) {
   Impl& d = *impl_;
-  // Every state is held, not only joining: a robot that has heard every peer moves on to planning
-  // while its own endpoints may still be unmatched, and its first planning beat would let the
-  // fleet start (a choice of round 1 then reached two robots 0.5 and 1.5 s late, with 10% loss).
-  if (d.hold_for_peers > 0 && !d.hold_over && message.state != heartbeat_state::kLeaving) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!d.first_held) d.first_held = now;
-    if (!d.choicesMatched() && now - *d.first_held < d.hold_limit) {
-      ++d.held_beats;
-      return;
-    }
-    d.hold_over = true;
+  // Every state but leaving is held, not only joining: a robot that began planning while its own
+  // endpoints were unmatched would let the fleet start (the protocol also waits, readyToPlan).
+  if (message.state != heartbeat_state::kLeaving && d.holding()) {
+    ++d.held_beats;
+    return;
   }
   impl_->write<msg::Heartbeat>(Writer::heartbeats, message);
   std::lock_guard lock(impl_->beat_mutex);
@@ -557,10 +559,12 @@ void DdsNode::holdJoiningHeartbeatsUntilMatched(int peers, std::chrono::millisec
   if (impl_->role != DdsRole::robot) throw DdsError("dds: only a robot's node holds its heartbeats");
   impl_->hold_for_peers = std::max(0, peers);
   impl_->hold_limit = limit;
+  impl_->hold_began = std::chrono::steady_clock::now();
 }
 
 std::uint64_t DdsNode::heldBeats() const { return impl_->held_beats.load(); }
-bool DdsNode::holdOver() const { return impl_->hold_for_peers == 0 || impl_->hold_over.load(); }
+bool DdsNode::holdOver() const { return !impl_->holding(); }
+bool DdsNode::readyToPlan() { return !impl_->holding(); }
 bool DdsNode::matchedAllPeers() const { return impl_->hold_for_peers == 0 || impl_->matched_all.load(); }
 
 std::uint64_t DdsNode::beaconBeats() const { return impl_->beacon_beats.load(std::memory_order_relaxed); }

@@ -166,6 +166,39 @@ TEST(Protocol, LeavingIsAnnouncedInSeveralBeats) {
   }
 }
 
+// The DDS adaptor is not ready while its endpoints are unmatched: the robot stays joining (and
+// chooses nothing) though it has heard every peer, and plans as soon as the transport is ready.
+TEST(Protocol, PlanningWaitsUntilTheTransportIsReady) {
+  struct Unready final : Transport {
+    void publish(const Heartbeat&) override {}
+    void publish(const NodeChoice& m) override { choices.push_back(m); }
+    void publish(const ReplicaDigest&) override {}
+    void publish(const Plan&) override {}
+    void publish(const Progress&) override {}
+    void publish(const ReplanAck&) override {}
+    void publish(const ReplanCommit&) override {}
+    bool readyToPlan() override { return ready; }
+    bool ready = false;
+    std::vector<NodeChoice> choices;
+  };
+  const config::Mission mission = smallMission();
+  const std::uint64_t hash = config::missionHash(mission);
+  Unready out;
+  Protocol me(mission, hash, 0, 7, std::make_unique<FirstCandidateChooser>(), out);
+  Clock::time_point now{};
+  for (int step = 0; step < 5; ++step) {
+    now += std::chrono::milliseconds(100);
+    for (std::uint32_t id : {1U, 2U, 3U}) me.onHeartbeat(Heartbeat{id, 1, 0, heartbeat_state::kJoining, hash, 0, 0}, now);
+    me.tick(now);
+  }
+  EXPECT_EQ(me.state(), ProtocolState::joining);
+  EXPECT_TRUE(out.choices.empty());
+  out.ready = true;
+  me.tick(now + std::chrono::milliseconds(10));
+  EXPECT_EQ(me.state(), ProtocolState::planning);
+  EXPECT_EQ(out.choices.size(), 1U) << "robot 0 has the first turn";
+}
+
 TEST(Protocol, BadMessagesAreCountedByReasonAndNeverTouchTheReplica) {
   const config::Mission mission = smallMission();
   const std::uint64_t hash = config::missionHash(mission);

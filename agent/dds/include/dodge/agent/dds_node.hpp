@@ -128,18 +128,20 @@ class DdsNode final : public Transport {
   void keepBeating(std::chrono::milliseconds period, std::chrono::milliseconds limit);
   // Heartbeats the beacon wrote so far.
   std::uint64_t beaconBeats() const;
-  // Robot role: from now on no heartbeat (but a leaving one) is written until the choices topic
-  // is matched both ways with at least `peers` other participants, or `limit` after the first one
-  // held (a peer that is dead or of another mission must not keep this robot unheard); from then
-  // on every heartbeat is. Peers start planning when they have heard every robot, so none starts
-  // before every robot's choices reach every other one: under packet loss a lost discovery sample
-  // otherwise made the fleet wait mid-plan for its repair (about 1 s). The hold covers every
-  // state: a robot that has heard its peers plans (and beats so) while still unmatched itself.
+  // Robot role: from now on no heartbeat (but a leaving one) is written, and readyToPlan() is
+  // false, until the choices topic is matched both ways with at least `peers` other
+  // participants, or for at most `limit` (a peer that is dead or of another mission must not
+  // keep this robot unheard); from then on every heartbeat is. Peers start planning when they
+  // have heard every robot, so none starts before every robot's choices reach every other one:
+  // under packet loss a lost discovery sample otherwise made the fleet wait mid-plan for its
+  // repair (about 1 s). Every state is held, and the protocol waits too: a robot that has heard
+  // its peers would otherwise plan (and beat so) while still unmatched itself.
   void holdJoiningHeartbeatsUntilMatched(int peers, std::chrono::milliseconds limit);
   // Heartbeats held back so far; whether the hold has ended (matched or the limit passed; true
   // without a hold), and whether every peer was matched.
   std::uint64_t heldBeats() const;
   bool holdOver() const;
+  bool readyToPlan() override;
   bool matchedAllPeers() const;
   // Where the report of a failed write goes (one line, the first failure on each topic); none
   // by default. Set it before publishing, from the owner's thread.

@@ -54,6 +54,12 @@ class Transport {
   virtual void publish(const ReplanAck& message) = 0;
   virtual void publish(const ReplanCommit& message) = 0;
 
+  // Whether this robot may go from joining to planning once it has heard every peer. The DDS
+  // adaptor says no while its own endpoints are not yet matched with every peer (it holds its
+  // heartbeats meanwhile, DdsNode::holdJoiningHeartbeatsUntilMatched), so that the robot's plan
+  // starts when the fleet's can. Asked from the protocol's thread, often: must be cheap.
+  virtual bool readyToPlan() { return true; }
+
  protected:
   Transport() = default;
   Transport(const Transport&) = default;
