@@ -145,6 +145,10 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
           << r.threshold_cells << " cells of the fair share\n";
     }
     if (r.geodesic_fallback) err << "dodge plan: darp: no assignment had every region connected; the plan is the geodesic variant's\n";
+    if (r.balance_moves > 0) {
+      err << "dodge plan: darp: its own assignment's largest subarea had " << r.own_largest
+          << " cells; the balance pass moved " << r.balance_moves << " cells (--darp-own: DARP's own)\n";
+    }
   } else {
     record.partition = planner.plan(problem);
   }

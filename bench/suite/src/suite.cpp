@@ -20,6 +20,7 @@
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
 #include "dodge/plan/balance.hpp"
+#include "dodge/plan/darp_planner.hpp"
 #include "dodge/policy/environment.hpp"
 #include "dodge/policy/episode.hpp"
 #include "dodge/planners/registry.hpp"
@@ -248,6 +249,9 @@ void writeIntro(std::ostream& md, const SuiteSpec& spec) {
           " DODGE:trimmed after the overlap trim (plan::trimOverlaps); DODGE after the post-passes its options name, what"
           " `dodge plan` gives. Balance moves: the cells the balance pass (plan::balanceSubareas, after the trim) moves on a"
           " row's subareas, as a share of the coverable cells.";
+    if (std::any_of(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "darp" && e.source >= 0; })) {
+      md << " darp:own is DARP's own assignment, from the same run as darp, which adds the balance pass (its default variant).";
+    }
   } else {
     // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
     const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
@@ -334,6 +338,17 @@ Entry ablationVariant(std::string label, const std::filesystem::path& policy_fil
 std::vector<Entry> withStages(const std::vector<Entry>& entries) {
   std::vector<Entry> out;
   for (const Entry& e : entries) {
+    if (e.planner == "darp" && e.source < 0 && !e.options.has("darp-own") &&
+        plan::darpVariant(e.options.text("darp-variant").value_or("dodge"), "darp-variant").balance) {
+      // DARP's own assignment (darp:own), then the balance pass its default variant adds.
+      Entry own = e;
+      own.label = e.label + ":own";
+      own.options.setSwitch("darp-own");
+      const int source = static_cast<int>(out.size());
+      out.push_back(std::move(own));
+      out.push_back(Entry{e.label, e.planner, e.options, source, plan::PostPass{false, true}});
+      continue;
+    }
     const plan::PostPass pass{!e.options.has("keep-overlap"), !e.options.has("no-balance")};
     if (e.planner != "dodge" || e.source >= 0 || (!pass.trim && !pass.balance)) {
       out.push_back(e);

@@ -12,6 +12,7 @@
 #include "dodge/core/error.hpp"
 #include "dodge/core/rng.hpp"
 #include "dodge/map/cell_graph.hpp"
+#include "dodge/plan/balance.hpp"
 
 namespace dodge::plan {
 namespace {
@@ -567,12 +568,20 @@ DarpOptions darpVariant(std::string_view name, std::string_view field) {
   o.reference_goal = reference;
   o.last_threshold = reference ? 2 : 0;
   o.total_iterations = std::numeric_limits<int>::max();  // as they were: no budget over all rounds
+  o.balance = false;
   return o;
 }
 
 Partition DarpPlanner::plan(const Problem& problem) const { return solve(problem).partition; }
 
 DarpResult DarpPlanner::solve(const Problem& problem) const {
+  DarpResult result = iterate(problem);
+  for (const Subarea& s : result.partition.subareas) result.own_largest = std::max(result.own_largest, static_cast<int>(s.cells.size()));
+  if (options_.balance) result.balance_moves = balanceSubareas(*problem.grid, problem.starts, result.partition);
+  return result;
+}
+
+DarpResult DarpPlanner::iterate(const Problem& problem) const {
   validateProblem(problem);  // also makes every free cell reachable, so some E_i^0 is finite there
   DarpResult result = DarpSolver(problem, options_).run();
   if (result.connected) return result;

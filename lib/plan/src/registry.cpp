@@ -101,9 +101,15 @@ void registerBaselinePlanners(PlannerRegistry& registry) {
                    {"dodge (default): Euclidean distances, rounds that carry on,",
                     "the goal relaxed until met; reference: the choices of the",
                     "authors' Python implementation; geodesic: this project's",
-                    "DARP before it used Euclidean distances"}}};
+                    "DARP before it used Euclidean distances"}},
+                  {"darp-own",
+                   OptionSpec::Kind::kSwitch,
+                   "",
+                   {"DARP's own assignment, without the balance pass that the", "dodge variant adds"}}};
   darp.make = [](const OptionValues& values) {
-    return std::make_unique<DarpPlanner>(darpVariant(values.text("darp-variant").value_or("dodge"), "darp-variant"));
+    DarpOptions options = darpVariant(values.text("darp-variant").value_or("dodge"), "darp-variant");
+    if (values.has("darp-own")) options.balance = false;
+    return std::make_unique<DarpPlanner>(options);
   };
   registry.add(std::move(darp));
   registry.add(baseline<MfcPlanner>("mfc", "MFC: multi-robot forest coverage, a rooted min-max tree cover"));

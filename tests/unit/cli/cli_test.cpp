@@ -381,15 +381,21 @@ std::vector<std::string> rowsOf(const std::string& csv, const std::string& label
 }
 
 // The stages are the plans `dodge plan` gives with the matching switches, from one play.
+// `dodge bench extension` with 2 runs per team size into dir/name; returns its runs.csv.
+std::string benchRuns(const TempDir& dir, const std::string& name, const std::string& planner, const std::string& size,
+                      const std::string& robots, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{"bench", "extension", "--runs", "2", "--size", size, "--robots", robots, "--planners", planner,
+                                "--threads", "2", "--out", dir.file(name)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const Result r = dodge(argv);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return slurp(dir.file(name) + "/runs.csv");
+}
+
 TEST(Cli, BenchDodgeStagesMatchThePlansWithThoseSwitches) {
   const TempDir dir;
-  const auto bench = [&](const std::string& name, std::vector<std::string> extra) {
-    std::vector<std::string> argv{"bench", "extension", "--runs", "2", "--size", "8x8", "--robots", "3,4", "--planners", "dodge",
-                                  "--threads", "2", "--out", dir.file(name)};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    const Result r = dodge(argv);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return slurp(dir.file(name) + "/runs.csv");
+  const auto bench = [&](const std::string& name, const std::vector<std::string>& extra) {
+    return benchRuns(dir, name, "dodge", "8x8", "3,4", extra);
   };
   const std::string staged = bench("staged", {});
   const std::string chosen = bench("chosen", {"--keep-overlap", "--no-balance"});
@@ -400,6 +406,19 @@ TEST(Cli, BenchDodgeStagesMatchThePlansWithThoseSwitches) {
   EXPECT_EQ(rowsOf(trimmed, "dodge:chosen"), rowsOf(chosen, "dodge"));
   // Balanced rows need no more balancing.
   for (const std::string& row : rowsOf(staged, "dodge")) EXPECT_EQ(row.substr(row.rfind(',', row.size() - 2) + 1), "0,") << row;
+}
+
+// DARP's default adds the balance pass: the bench reports DARP's own assignment beside it
+// (darp:own, what `--darp-own` gives), from the same run.
+TEST(Cli, BenchDarpOwnRowsAreTheAssignmentsOfDarpOwn) {
+  const TempDir dir;
+  const std::string staged = benchRuns(dir, "staged", "darp", "12x12", "6,9", {});
+  const std::string own = benchRuns(dir, "own", "darp", "12x12", "6,9", {"--darp-own"});
+  ASSERT_EQ(rowsOf(staged, "darp:own").size(), 4U);
+  EXPECT_EQ(rowsOf(staged, "darp:own"), rowsOf(own, "darp"));
+  EXPECT_TRUE(rowsOf(own, "darp:own").empty());
+  ASSERT_EQ(rowsOf(staged, "darp").size(), 4U);
+  for (const std::string& row : rowsOf(staged, "darp")) EXPECT_EQ(row.substr(row.rfind(',', row.size() - 2) + 1), "0,") << row;
 }
 
 TEST(Cli, BenchErrorsNameTheOption) {

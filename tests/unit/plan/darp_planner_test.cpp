@@ -129,6 +129,37 @@ TEST(DarpPlanner, ReferenceVariantGivesUpAfterItsLastThreshold) {
   EXPECT_EQ(result.iterations, 80000 + 40000 + 20000);
 }
 
+// The default variant hands DARP's answer to the balance pass, and keeps what the iteration
+// itself gave: one iteration on an open 4x4 leaves the nearest-start split (robot 0 gets less);
+// the pass evens it to 8 and 8, each subarea connected. The reference and geodesic variants
+// leave the answer as the iteration gives it.
+TEST(DarpPlanner, TheDefaultBalancesWhatTheIterationLeftAndKeepsItsOwnNumbers) {
+  const map::LoadedMap m = map::parseTextMap("01..\n....\n....\n....\n", "open");
+  const Problem problem{&m.grid, startsOf(m), 1};
+  DarpOptions o;
+  o.total_iterations = 1;
+  DarpOptions own_options = o;
+  own_options.balance = false;
+  const DarpResult own = DarpPlanner(own_options).solve(problem);
+  const DarpResult balanced = DarpPlanner(o).solve(problem);
+  ASSERT_TRUE(isValidPartition(problem, own.partition));
+  ASSERT_TRUE(isValidPartition(problem, balanced.partition));
+  const auto largest = [](const Partition& p) {
+    return static_cast<int>(std::max(p.subareas[0].cells.size(), p.subareas[1].cells.size()));
+  };
+  EXPECT_GT(largest(own.partition), 8);
+  EXPECT_EQ(own.own_largest, largest(own.partition));
+  EXPECT_EQ(own.balance_moves, 0);
+  EXPECT_EQ(balanced.partition.subareas[0].cells.size(), 8U);
+  EXPECT_EQ(balanced.partition.subareas[1].cells.size(), 8U);
+  EXPECT_EQ(balanced.own_largest, own.own_largest);
+  EXPECT_EQ(balanced.balance_moves, own.own_largest - 8);
+  EXPECT_EQ(balanced.threshold_cells, own.threshold_cells);  // the iteration's, not the pass's
+  EXPECT_TRUE(DarpOptions{}.balance);
+  EXPECT_FALSE(darpVariant("reference", "variant").balance);
+  EXPECT_FALSE(darpVariant("geodesic", "variant").balance);
+}
+
 // Robot 0 is walled in at the corridor's end, so no round ever meets its goal: the budget over
 // all rounds ends the run with the best connected assignment, and says so.
 TEST(DarpPlanner, ABudgetOverAllRoundsEndsTheRunWithItsBestAssignment) {

@@ -96,12 +96,20 @@ struct DarpOptions {
   // When > 0, the rounds stop after this threshold (Python's dcells, 2) and the most balanced
   // connected assignment seen is the answer; 0: the threshold grows until one is met.
   int last_threshold = 0;
+  // The answer then goes through the learned planner's balance pass (balanceSubareas, balance.hpp),
+  // which moves border cells and pieces between neighbouring subareas while each stays connected:
+  // DARP's iteration often ends a cell or two above the rounding limit on small subareas (20x20
+  // with 16 or 20 robots), where exact sizes are hard to hit. Not in the paper or the
+  // implementations (the "reference" and "geodesic" variants leave it off); DarpResult keeps the
+  // iteration's own largest subarea; `dodge plan --darp-own` and `dodge bench`'s darp:own rows give
+  // DARP's own assignment.
+  bool balance = true;
 };
 
 // The options of a named variant: "dodge" (DarpOptions{}), "reference" (the authors' Python
 // implementation: Euclidean distances, every robot not above the band shrinks, rounds carry on,
 // its goal and thresholds, 80000 iterations, dcells = 2) or "geodesic" (this project's DARP
-// before it used Euclidean distances); neither has a budget over all rounds. Throws dodge::UsageError naming `field` for another name.
+// before it used Euclidean distances); neither has a budget over all rounds or the balance pass. Throws dodge::UsageError naming `field` for another name.
 DarpOptions darpVariant(std::string_view name, std::string_view field);
 
 // What one run did, besides the partition: for reports, benchmarks and tests.
@@ -117,6 +125,10 @@ struct DarpResult {
   // (threshold_cells says how far from the rounding limit), not one the rounds converged to.
   bool budget_spent = false;
   int iteration_budget = 0;  // the total_iterations that applied
+  // With DarpOptions::balance: the largest subarea of the iteration's own answer (cells), and how
+  // many cells the balance pass moved (0 without it).
+  int own_largest = 0;
+  int balance_moves = 0;
 };
 
 class DarpPlanner final : public Planner {
@@ -137,6 +149,8 @@ class DarpPlanner final : public Planner {
   const DarpOptions& options() const { return options_; }
 
  private:
+  DarpResult iterate(const Problem& problem) const;  // DARP's own answer, before any balance pass
+
   DarpOptions options_;
 };
 
