@@ -362,8 +362,6 @@ struct DdsNode::Impl {
   std::atomic<bool> hold_over{false};  // matched, or the limit passed: beats go out from then on
   std::atomic<std::uint64_t> held_beats{0};
 
-  // The choices topic is matched both ways with `hold_for_peers` others (this node's own writer
-  // and reader match each other too).
   // True while the hold lasts: not matched, and the limit not passed since it began.
   bool holding() {
     if (hold_for_peers == 0 || hold_over.load()) return false;
@@ -372,6 +370,8 @@ struct DdsNode::Impl {
     return false;
   }
 
+  // The choices topic is matched both ways with `hold_for_peers` others (this node's own writer
+  // and reader match each other too).
   bool choicesMatched() {
     if (matched_all.load()) return true;
     dds::PublicationMatchedStatus written;
