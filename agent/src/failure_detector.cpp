@@ -28,7 +28,9 @@ FailureDetector::Verdicts FailureDetector::judge(const Protocol& protocol, const
     if (k == my_index_ || coordinator.isDead(k)) continue;
     const auto& peer = protocol.peer(k);
     if (peer.state == heartbeat_state::kLeaving) (coordinator.routeDriven(k) ? v.departed : v.left_early).push_back(k);
-    else if (peer.heard && now - peer.last_heard > silent) v.silent.push_back(k);
+    else if (peer.heard && now - peer.last_heard > silent) {
+      (coordinator.routeDriven(k) ? v.silent_done : v.silent).push_back(k);
+    }
   }
   return v;
 }

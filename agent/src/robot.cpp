@@ -127,7 +127,10 @@ void Robot::detectDeaths(Clock::time_point now) {
   const FailureDetector::Verdicts v = detector_.judge(protocol_, coordinator_, now);
   // A robot that leaves with its route driven needs no re-plan; it only leaves the fleet.
   coordinator_.declareDead(v.left_early, now, "left before the end of its route");
-  if (detector_.judging(now)) coordinator_.declareDead(v.silent, now, "silent");
+  if (detector_.judging(now)) {
+    coordinator_.declareDead(v.silent, now, "silent");
+    coordinator_.declareDead(v.silent_done, now, "silent after its route was driven: left, its leaving unheard");
+  }
   coordinator_.declareDead(v.departed, now, "left, its route driven");
   coordinator_.afterDetection(now);
 }

@@ -208,16 +208,28 @@ void reportUnreachable(std::ostream& err, const Scenario& s) {
   err << '\n';
 }
 
-// When a one-cell passage, not the rounding, limits every plan: what and where, on stderr.
+// When a narrow passage, not the rounding, limits every plan: what and where, on stderr.
 void reportBound(std::ostream& err, const Scenario& s, const io::PlanRecord& record) {
   const plan::BottleneckBound& b = record.bound;
-  if (b.passage == map::kNoCell) return;
-  const map::Cell c = s.grid.cell(b.passage);
-  char line[320];
-  std::snprintf(line, sizeof line,
-                "dodge plan: %d free cells hang off the map through cell (%d, %d) and hold no start, so one robot holds them "
-                "and that cell: no split into connected subareas without shared cells gets below %d cells or ratio %.4f here\n",
-                b.behind, c.row, c.col, b.cells, b.ratio());
+  if (b.passage.empty()) return;
+  std::string cells;
+  for (const map::CellId id : b.passage) {
+    const map::Cell c = s.grid.cell(id);
+    cells += (cells.empty() ? "" : ", ") + ("(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")");
+  }
+  const int k = static_cast<int>(b.passage.size());
+  char line[480];
+  if (k == 1 && b.behind_starts == 0) {
+    std::snprintf(line, sizeof line,
+                  "dodge plan: %d free cells hang off the map through cell %s and hold no start, so one robot holds them "
+                  "and that cell: no split into connected subareas without shared cells gets below %d cells or ratio %.4f here\n",
+                  b.behind, cells.c_str(), b.cells, b.ratio());
+  } else {
+    std::snprintf(line, sizeof line,
+                  "dodge plan: %d free cells with %d starts lie behind the %d-cell passage %s, so at most %d robots hold them "
+                  "and the passage: no split into connected subareas without shared cells gets below %d cells or ratio %.4f here\n",
+                  b.behind, b.behind_starts, k, cells.c_str(), b.behind_starts + k, b.cells, b.ratio());
+  }
   err << line;
 }
 

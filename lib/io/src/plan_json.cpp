@@ -44,8 +44,8 @@ nlohmann::json planToJson(const PlanRecord& r) {
   nlohmann::json metrics = metricsToJson(r.metrics);
   metrics["unreachable_cells"] = r.unreachable.size();
   metrics["unreachable_m2"] = static_cast<double>(r.unreachable.size()) * cell_m * cell_m;
-  nlohmann::json passage = nullptr;
-  if (r.bound.passage != map::kNoCell) passage = {g.cell(r.bound.passage).row, g.cell(r.bound.passage).col};
+  nlohmann::json passage = nlohmann::json::array();
+  for (const map::CellId c : r.bound.passage) passage.push_back({g.cell(c).row, g.cell(c).col});
   return {{"planner", r.planner},
           {"map",
            {{"source", r.map_source},
@@ -54,7 +54,12 @@ nlohmann::json planToJson(const PlanRecord& r) {
             {"resolution", geo.resolution},
             {"origin", {geo.origin_x, geo.origin_y, geo.origin_yaw}}}},
           {"metrics", metrics},
-          {"bound", {{"cells", r.bound.cells}, {"ratio", r.bound.ratio()}, {"behind", r.bound.behind}, {"passage", passage}}},
+          {"bound",
+           {{"cells", r.bound.cells},
+            {"ratio", r.bound.ratio()},
+            {"behind", r.bound.behind},
+            {"behind_starts", r.bound.behind_starts},
+            {"passage", passage}}},
           {"subareas", std::move(subareas)},
           {"routes", route::routesToJson(g, r.routes)},
           {"unreachable",

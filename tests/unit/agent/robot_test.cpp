@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dodge/agent/executor.hpp"
@@ -159,6 +160,41 @@ TEST(Robot, ItWaitsForPeersStillDrivingAndNotForSilentOnes) {
   // The others fall silent (no more ticks): after dead_after_ms it stops waiting.
   f.now += std::chrono::milliseconds(f.mission.timing.dead_after_ms + 10);
   EXPECT_TRUE(early->fleetSettled(f.now));
+}
+
+// A robot whose progress said its route was driven and that then falls silent left with its
+// leaving beats lost (they are best effort): the fleet drops it without calling it silent, and
+// nothing is re-planned.
+TEST(Robot, APeerSilentAfterItsRouteIsDrivenHasLeftAndIsNotCalledSilent) {
+  Fleet f(quickMission(20));
+  std::vector<std::string> lines;
+  f.robots[0]->setLogSink([&](std::string_view line) { lines.emplace_back(line); });
+  const auto allFinished = [&] {
+    for (auto& r : f.robots) {
+      if (r->phase() != RobotPhase::finished) return false;
+    }
+    return true;
+  };
+  for (int s = 0; s < 20000 && !allFinished(); ++s) {
+    f.now += 10ms;
+    for (auto& r : f.robots) r->tick(f.now);
+    f.bus.deliverAll(f.now);
+  }
+  ASSERT_TRUE(allFinished());
+  // Robot index 1 stops without a word; the others go on beating for longer than the timeout.
+  for (int s = 0; s < (f.mission.timing.dead_after_ms + 500) / 10; ++s) {
+    f.now += 10ms;
+    for (std::size_t k = 0; k < f.robots.size(); ++k) {
+      if (k != 1) f.robots[k]->tick(f.now);
+    }
+    f.bus.deliverAll(f.now);
+  }
+  const std::string id = std::to_string(f.mission.robots[1].id);
+  std::string log;
+  for (const auto& l : lines) log += l + "\n";
+  EXPECT_NE(log.find("robot " + id + " is out of the fleet (silent after its route was driven"), std::string::npos) << log;
+  EXPECT_EQ(log.find("(silent)"), std::string::npos) << log;
+  EXPECT_EQ(log.find("re-plan"), std::string::npos) << log;
 }
 
 TEST(RobotPhase, TransitionsApplyOnlyWhereTheyAreNamed) {

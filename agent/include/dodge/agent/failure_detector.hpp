@@ -39,6 +39,10 @@ class FailureDetector {
   struct Verdicts {
     std::vector<int> left_early;  // announced that they leave before the end of their routes
     std::vector<int> silent;      // no heartbeat for timing.dead_after_ms
+    // The same after their progress (reliable) said their routes were driven: they left and their
+    // leaving beats were lost (best effort), or stopped with nothing left to re-plan; not a
+    // failure of the mission.
+    std::vector<int> silent_done;
     std::vector<int> departed;    // left with their routes driven: no re-plan needed
   };
   Verdicts judge(const Protocol& protocol, const ReplanCoordinator& coordinator, Clock::time_point now) const;
