@@ -314,10 +314,6 @@ class AgentRun {
   Clock::time_point refusals_logged_at_{};
 };
 
-}  // namespace
-
-namespace {
-
 // How long the DDS teardown may take once the run is over. Fast DDS 2.9 sometimes never finishes
 // deleting a participant: the event thread loops in StatefulWriter::add_gaps_for_holes_in_history_
 // holding the writer's lock while the deleting thread waits for it (seen with gdb in

@@ -564,7 +564,7 @@ void DdsNode::holdJoiningHeartbeatsUntilMatched(int peers, std::chrono::millisec
 
 std::uint64_t DdsNode::heldBeats() const { return impl_->held_beats.load(); }
 bool DdsNode::holdOver() const { return !impl_->holding(); }
-bool DdsNode::readyToPlan() { return !impl_->holding(); }
+bool DdsNode::readyToPlan() { return holdOver(); }
 bool DdsNode::matchedAllPeers() const { return impl_->hold_for_peers == 0 || impl_->matched_all.load(); }
 
 std::uint64_t DdsNode::beaconBeats() const { return impl_->beacon_beats.load(std::memory_order_relaxed); }
