@@ -144,10 +144,15 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
           << " iterations ran out; the plan is the most balanced connected assignment it met, every subarea within "
           << r.threshold_cells << " cells of the fair share\n";
     }
-    if (r.geodesic_fallback) err << "dodge plan: darp: no assignment had every region connected; the plan is the geodesic variant's\n";
-    if (r.balance_moves > 0) {
-      err << "dodge plan: darp: its own assignment's largest subarea had " << r.own_largest
-          << " cells; the balance pass moved " << r.balance_moves << " cells (--darp-own: DARP's own)\n";
+    if (r.geodesic_fallback) {
+      err << "dodge plan: darp: no assignment had every region connected after " << r.fallback_after
+          << " iterations; the plan is the geodesic variant's\n";
+    }
+    if (r.balance_runs > 0) {
+      err << "dodge plan: darp: " << r.iterations << " iterations, the balance pass on " << r.balance_runs
+          << " of the assignments met" << (r.balance_at_target ? ", ended at what no plan can beat" : "")
+          << "; the assignment balanced had a largest subarea of " << r.own_largest << " cells, the pass moved "
+          << r.balance_moves << " (--darp-own: DARP's own)\n";
     }
   } else {
     record.partition = planner.plan(problem);

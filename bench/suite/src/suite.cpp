@@ -249,10 +249,12 @@ void writeIntro(std::ostream& md, const SuiteSpec& spec) {
           " DODGE:trimmed after the overlap trim (plan::trimOverlaps); DODGE after the post-passes its options name, what"
           " `dodge plan` gives. Balance moves: the cells the balance pass (plan::balanceSubareas, after the trim) moves on a"
           " row's subareas, as a share of the coverable cells.";
-    if (std::any_of(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "darp" && e.source >= 0; })) {
-      md << " darp:own is DARP's own assignment, from the same run as darp, which adds the balance pass (its default variant).";
-    }
-  } else {
+  }
+  if (std::any_of(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "darp" && e.label.ends_with(":own"); })) {
+    md << " darp:own is DARP's own assignment (`--darp-own`), planned by itself; darp, its default variant, balances the"
+          " assignments its iteration meets and ends when one is as balanced as the map allows.";
+  }
+  if (!staged) {
     // Whether the learned planner's double claims were trimmed (every dodge entry alike here).
     const auto dodge = std::find_if(spec.entries.begin(), spec.entries.end(), [](const Entry& e) { return e.planner == "dodge"; });
     if (dodge != spec.entries.end()) {
@@ -340,13 +342,13 @@ std::vector<Entry> withStages(const std::vector<Entry>& entries) {
   for (const Entry& e : entries) {
     if (e.planner == "darp" && e.source < 0 && !e.options.has("darp-own") &&
         plan::darpVariant(e.options.text("darp-variant").value_or("dodge"), "darp-variant").balance) {
-      // DARP's own assignment (darp:own), then the balance pass its default variant adds.
+      // DARP's own assignment (darp:own), planned by itself: the default variant balances what
+      // its iteration meets on the way and may end before the iteration would.
       Entry own = e;
       own.label = e.label + ":own";
       own.options.setSwitch("darp-own");
-      const int source = static_cast<int>(out.size());
       out.push_back(std::move(own));
-      out.push_back(Entry{e.label, e.planner, e.options, source, plan::PostPass{false, true}});
+      out.push_back(e);
       continue;
     }
     const plan::PostPass pass{!e.options.has("keep-overlap"), !e.options.has("no-balance")};

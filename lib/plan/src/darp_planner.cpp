@@ -13,6 +13,7 @@
 #include "dodge/core/rng.hpp"
 #include "dodge/map/cell_graph.hpp"
 #include "dodge/plan/balance.hpp"
+#include "dodge/plan/bottleneck.hpp"
 
 namespace dodge::plan {
 namespace {
@@ -28,11 +29,96 @@ constexpr int kRescalePeriod = 256;
 // Up to this many cut-off cells, their Euclidean distances are taken directly, not by a transform.
 constexpr std::size_t kDirectSources = 6;
 
+// With DarpOptions::balance: the balance pass over assignments the iteration meets, the best
+// result kept. The target is what no plan can beat: ceil(F / m), or the passage bound where the
+// rounding limit is unreachable (worked out only when a balanced result misses ceil(F / m), as the
+// cut search costs about as much as a converged run on an open terrain).
+class Finisher {
+ public:
+  Finisher(const Problem& problem, int patience)
+      : problem_(problem),
+        patience_(patience),
+        target_((problem.grid->freeCount() + static_cast<int>(problem.starts.size()) - 1) /
+                static_cast<int>(problem.starts.size())) {}
+
+  // Balances `own` (connected subareas, each holding its start), met at `iteration` over the whole
+  // run; keeps the result when its largest subarea, then its sum of squared sizes, is smaller than
+  // the kept one's.
+  void offer(Partition own, long long iteration) {
+    if (offered_ && sameCells(own, last_offered_)) return;
+    offered_ = true;
+    last_offered_ = own;
+    ++runs_;
+    int own_largest = 0;
+    for (const Subarea& a : own.subareas) own_largest = std::max(own_largest, static_cast<int>(a.cells.size()));
+    const int moves = balanceSubareas(*problem_.grid, problem_.starts, own);
+    long long squares = 0;
+    int largest = 0;
+    for (const Subarea& a : own.subareas) {
+      const auto k = static_cast<long long>(a.cells.size());
+      squares += k * k;
+      largest = std::max(largest, static_cast<int>(k));
+    }
+    if (kept_ && (largest > largest_ || (largest == largest_ && squares >= squares_))) return;
+    if (!kept_ || largest < largest_) fell_at_ = iteration;
+    kept_ = true;
+    best_ = std::move(own);
+    largest_ = largest;
+    squares_ = squares;
+    own_largest_ = own_largest;
+    moves_ = moves;
+    if (largest_ > target_ && !bound_checked_) {
+      bound_checked_ = true;
+      target_ = bottleneckBound(*problem_.grid, problem_.starts).cells;
+    }
+  }
+
+  // The kept result is at the target: no plan has a smaller largest subarea.
+  bool atTarget() const { return kept_ && largest_ <= target_; }
+  // The kept result's largest subarea has not fallen for balance_patience iterations up to `iteration`.
+  bool stale(long long iteration) const { return kept_ && iteration - fell_at_ >= patience_; }
+
+  // The kept result into `result`: partition, own_largest, balance_moves.
+  void answer(DarpResult& result) {
+    result.partition = std::move(best_);
+    result.own_largest = own_largest_;
+    result.balance_moves = moves_;
+    result.balance_runs = runs_;
+    result.balance_at_target = largest_ <= target_;
+  }
+
+ private:
+  static bool sameCells(const Partition& a, const Partition& b) {
+    if (a.subareas.size() != b.subareas.size()) return false;
+    for (std::size_t k = 0; k < a.subareas.size(); ++k) {
+      if (a.subareas[k].cells != b.subareas[k].cells) return false;
+    }
+    return true;
+  }
+
+  const Problem& problem_;
+  int patience_ = 0;
+  long long fell_at_ = 0;
+  bool offered_ = false;
+  Partition last_offered_;
+  int target_ = 0;
+  bool bound_checked_ = false;
+  bool kept_ = false;
+  Partition best_;
+  int largest_ = 0;
+  long long squares_ = 0;
+  int own_largest_ = 0;
+  int moves_ = 0;
+  int runs_ = 0;
+};
+
 // One DARP run. Free cells are numbered 0..F-1 in ascending cell-id order ("slots"); per-cell,
 // per-robot arrays are laid out [slot * m + robot], so the argmin over robots reads one run.
 class DarpSolver {
  public:
-  DarpSolver(const Problem& problem, const DarpOptions& options);
+  // `finisher`: where DarpOptions::balance checks what the iteration met; null for DARP's own.
+  // `spent`: iterations of a run before this one (the geodesic fallback's), for the checks.
+  DarpSolver(const Problem& problem, const DarpOptions& options, Finisher* finisher, int spent);
   DarpResult run();
 
  private:
@@ -56,6 +142,8 @@ class DarpSolver {
 
   const map::CellGrid& grid_;
   DarpOptions options_;
+  Finisher* finisher_;
+  int spent_;
   Rng rng_;
   int m_ = 0;          // robots
   int f_ = 0;          // free cells, F
@@ -92,11 +180,14 @@ class DarpSolver {
 
   std::vector<int> best_owner_;  // the most balanced connected assignment seen
   double best_worst_ = kInf;
+  bool best_offered_ = false;    // best_owner_ has gone to the finisher
 };
 
-DarpSolver::DarpSolver(const Problem& problem, const DarpOptions& options)
+DarpSolver::DarpSolver(const Problem& problem, const DarpOptions& options, Finisher* finisher, int spent)
     : grid_(*problem.grid),
       options_(options),
+      finisher_(finisher),
+      spent_(spent),
       rng_(problem.seed),
       m_(static_cast<int>(problem.starts.size())),
       f_(grid_.freeCount()),
@@ -508,8 +599,21 @@ DarpResult DarpSolver::run() {
         if (worst_ < best_worst_) {
           best_worst_ = worst_;
           best_owner_ = owner_;  // same size: no allocation
+          best_offered_ = false;
         }
       }
+      if (finisher_ != nullptr && result.iterations % options_.balance_check == 0) {
+        const long long at = static_cast<long long>(spent_) + result.iterations;
+        if (!best_offered_ && best_worst_ < kInf) {
+          best_offered_ = true;
+          finisher_->offer(partition(best_owner_), at);
+        }
+        if (finisher_->atTarget() || finisher_->stale(at)) {
+          result.balance_ended = true;
+          break;
+        }
+      }
+      if (finisher_ != nullptr && best_worst_ == kInf && result.iterations >= options_.connect_patience) break;
       correctFairShares(threshold);
       for (int r = 0; r < m_; ++r) {
         if (components_[static_cast<std::size_t>(r)] > 1) correctConnectivity(r);
@@ -517,7 +621,8 @@ DarpResult DarpSolver::run() {
       assign<true>();
       if (result.iterations % kRescalePeriod == 0) rescale();
     }
-    if (result.budget_spent) break;
+    if (result.budget_spent || result.balance_ended) break;
+    if (finisher_ != nullptr && best_worst_ == kInf && result.iterations >= options_.connect_patience) break;
   }
   // Reached with geodesic distances only after the last threshold: their first assignment is
   // connected (the cell before x on a shortest path from x's robot goes to the same robot), so
@@ -538,6 +643,15 @@ DarpPlanner::DarpPlanner(DarpOptions options) : options_(options) {
   }
   if (options_.last_threshold < 0) {
     throw UsageError("darp: last_threshold: expected 0 (none) or more, found " + std::to_string(options_.last_threshold));
+  }
+  if (options_.balance_check < 1) {
+    throw UsageError("darp: balance_check: expected 1 or more, found " + std::to_string(options_.balance_check));
+  }
+  if (options_.balance_patience < 1) {
+    throw UsageError("darp: balance_patience: expected 1 or more, found " + std::to_string(options_.balance_patience));
+  }
+  if (options_.connect_patience < 1) {
+    throw UsageError("darp: connect_patience: expected 1 or more, found " + std::to_string(options_.connect_patience));
   }
   if (options_.stall_iterations < 0) {
     throw UsageError("darp: stall_iterations: expected 0 (off) or more, found " + std::to_string(options_.stall_iterations));
@@ -574,27 +688,46 @@ DarpOptions darpVariant(std::string_view name, std::string_view field) {
 
 Partition DarpPlanner::plan(const Problem& problem) const { return solve(problem).partition; }
 
-DarpResult DarpPlanner::solve(const Problem& problem) const {
-  DarpResult result = iterate(problem);
-  for (const Subarea& s : result.partition.subareas) result.own_largest = std::max(result.own_largest, static_cast<int>(s.cells.size()));
-  if (options_.balance) result.balance_moves = balanceSubareas(*problem.grid, problem.starts, result.partition);
-  return result;
-}
+namespace {
 
-DarpResult DarpPlanner::iterate(const Problem& problem) const {
+// DARP's own answer (with `finisher`, the checks made on the way), falling back to the geodesic
+// variant where no iteration had every region connected.
+DarpResult iterate(const Problem& problem, const DarpOptions& options, Finisher* finisher) {
   validateProblem(problem);  // also makes every free cell reachable, so some E_i^0 is finite there
-  DarpResult result = DarpSolver(problem, options_).run();
-  if (result.connected) return result;
+  DarpResult result = DarpSolver(problem, options, finisher, 0).run();
+  if (result.connected || result.balance_ended) return result;
   // No iteration had every region connected: the geodesic variant always has one (its first).
-  // It gets what is left of the budget.
+  // It gets what is left of the budget, and the same checks.
   const int spent = result.iterations;
   const int budget = result.iteration_budget;
   DarpOptions geodesic = darpVariant("geodesic", "darp-variant");
   geodesic.total_iterations = std::max(1, budget - spent);
-  result = DarpSolver(problem, geodesic).run();
+  geodesic.balance_check = options.balance_check;
+  geodesic.balance_patience = options.balance_patience;
+  result = DarpSolver(problem, geodesic, finisher, spent).run();
   result.iterations += spent;
   result.iteration_budget = budget;
   result.geodesic_fallback = true;
+  result.fallback_after = spent;
+  return result;
+}
+
+}  // namespace
+
+DarpResult DarpPlanner::solve(const Problem& problem) const {
+  if (!options_.balance) {
+    DarpResult result = iterate(problem, options_, nullptr);
+    for (const Subarea& s : result.partition.subareas) {
+      result.own_largest = std::max(result.own_largest, static_cast<int>(s.cells.size()));
+    }
+    return result;
+  }
+  Finisher finisher(problem, options_.balance_patience);
+  DarpResult result = iterate(problem, options_, &finisher);
+  // The iteration's last answer also goes through the pass, unless a checked one is already at
+  // the target or the run ended on the checks.
+  if (!result.balance_ended && !finisher.atTarget()) finisher.offer(std::move(result.partition), result.iterations);
+  finisher.answer(result);
   return result;
 }
 

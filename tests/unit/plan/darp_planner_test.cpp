@@ -107,7 +107,9 @@ TEST(DarpPlanner, EuclideanDistancesReachTheRoundingLimitWhereGeodesicOnesStop) 
     ASSERT_TRUE(isValidPartition(problem, before.partition));
     EXPECT_GT(before.threshold_cells, 1) << "seed " << c.seed;
     EXPECT_EQ(before.iterations, 20000) << "seed " << c.seed;
-    const DarpResult now = DarpPlanner().solve(problem);
+    DarpOptions own;  // the default's iteration, without the balance pass that would end it sooner
+    own.balance = false;
+    const DarpResult now = DarpPlanner(own).solve(problem);
     ASSERT_TRUE(isValidPartition(problem, now.partition));
     EXPECT_EQ(now.threshold_cells, 1) << "seed " << c.seed;
     EXPECT_LT(now.iterations, 3000) << "seed " << c.seed;
@@ -158,6 +160,99 @@ TEST(DarpPlanner, TheDefaultBalancesWhatTheIterationLeftAndKeepsItsOwnNumbers) {
   EXPECT_TRUE(DarpOptions{}.balance);
   EXPECT_FALSE(darpVariant("reference", "variant").balance);
   EXPECT_FALSE(darpVariant("geodesic", "variant").balance);
+}
+
+// Every balance_check iterations the default balances the best connected assignment met so far
+// and ends once that is as balanced as the map allows: at ceil(F / m) on an open terrain, at the
+// passage bound where that binds (robot 1 holds the corridor beyond its start: 7 cells). DARP's
+// own iteration goes on for tens of thousands of iterations on both (cut at 20000 here).
+TEST(DarpPlanner, TheDefaultEndsWhenItsBalancedAnswerIsAsGoodAsTheMapAllows) {
+  DarpOptions own_options;
+  own_options.balance = false;
+  own_options.total_iterations = 20000;
+  const map::Terrain t = map::generateTerrain({20, 20, 7, 16});
+  const map::LoadedMap corridor = map::parseTextMap("01......\n", "corridor");
+  struct Case {
+    const map::CellGrid* grid;
+    std::vector<map::CellId> starts;
+    int best;  // the largest subarea no plan can beat
+  };
+  for (const Case& c : {Case{&t.grid, t.starts, 23}, Case{&corridor.grid, startsOf(corridor), 7}}) {
+    const Problem problem{c.grid, c.starts, 7};
+    const DarpResult own = DarpPlanner(own_options).solve(problem);
+    const DarpResult balanced = DarpPlanner().solve(problem);
+    ASSERT_TRUE(isValidPartition(problem, balanced.partition));
+    EXPECT_TRUE(balanced.balance_ended);
+    EXPECT_TRUE(balanced.balance_at_target);
+    EXPECT_FALSE(own.balance_at_target);
+    EXPECT_EQ(balanced.iterations % DarpOptions{}.balance_check, 0);
+    EXPECT_LT(balanced.iterations, own.iterations);
+    EXPECT_GE(balanced.balance_runs, 1);
+    EXPECT_EQ(computeMetrics(*c.grid, balanced.partition).max, 4 * c.best);  // 4 route steps a cell
+    EXPECT_GE(computeMetrics(*c.grid, own.partition).max, 4 * c.best);
+  }
+}
+
+// 20x20 terrain 8 with 20 robots: no balanced result reaches ceil(F / m) = 18 cells (none is known
+// to exist). The first connected assignment comes after 2,855 iterations and balances to 19 at
+// the check of 3000; with a patience of 5000 the run ends at the check 5000 after that, not at
+// the end of DARP's rounds.
+TEST(DarpPlanner, TheDefaultEndsWhenItsLargestSubareaStopsFalling) {
+  const map::Terrain t = map::generateTerrain({20, 20, 8, 20});
+  const Problem problem{&t.grid, t.starts, 8};
+  DarpOptions o;
+  o.balance_patience = 5000;
+  const DarpResult result = DarpPlanner(o).solve(problem);
+  ASSERT_TRUE(isValidPartition(problem, result.partition));
+  EXPECT_TRUE(result.balance_ended);
+  EXPECT_FALSE(result.balance_at_target);
+  EXPECT_EQ(result.iterations, 8000);
+  EXPECT_EQ(computeMetrics(t.grid, result.partition).max, 4 * 19);
+}
+
+// The depot floor of configs/maps at a 0.5 m tool width, its random starts of seed 2 (the robots'
+// ids): with Euclidean distances no iteration has every region connected (walls between rooms
+// that are near in a straight line). DARP's own spends its rounds so before it turns to the
+// geodesic variant (cut at 60000 here: it goes on past 100000); the default turns after
+// connect_patience iterations and gets a better balanced plan from far fewer.
+TEST(DarpPlanner, WhereNoIterationConnectsTheDefaultTurnsGeodesicEarly) {
+  const map::LoadedMap m = map::parseTextMap(
+    "#############################\n"
+    "###############.....#########\n"
+    "###############.#...#########\n"
+    "###############.#...#########\n"
+    "#################.###########\n"
+    "#.....0...#............2...##\n"
+    "#.......75#...........#....##\n"
+    "#.........#...#.......#....##\n"
+    "#.........#######..##########\n"
+    "#.........#######..##########\n"
+    "#..............6.....4.....##\n"
+    "#.1...3....................##\n"
+    "#..........................##\n"
+    "#############################\n",
+      "depot");
+  const Problem problem{&m.grid, startsOf(m), 1};
+  DarpOptions own_options;
+  own_options.balance = false;
+  own_options.total_iterations = 60000;
+  const DarpResult own = DarpPlanner(own_options).solve(problem);
+  const DarpResult balanced = DarpPlanner().solve(problem);
+  ASSERT_TRUE(isValidPartition(problem, own.partition));
+  ASSERT_TRUE(isValidPartition(problem, balanced.partition));
+  EXPECT_TRUE(own.geodesic_fallback);
+  EXPECT_TRUE(balanced.geodesic_fallback);
+  EXPECT_EQ(own.fallback_after, 60000);
+  EXPECT_EQ(balanced.fallback_after, DarpOptions{}.connect_patience);
+  const int own_max = computeMetrics(m.grid, own.partition).max;
+  const int balanced_max = computeMetrics(m.grid, balanced.partition).max;
+  EXPECT_LT(balanced_max, own_max);
+  DarpOptions late;  // turning only after the budget, as DARP's own does, is no better balanced
+  late.connect_patience = 60000;
+  late.total_iterations = 60000;
+  const DarpResult slow = DarpPlanner(late).solve(problem);
+  EXPECT_TRUE(slow.geodesic_fallback);
+  EXPECT_GE(computeMetrics(m.grid, slow.partition).max, balanced_max);
 }
 
 // Robot 0 is walled in at the corridor's end, so no round ever meets its goal: the budget over
@@ -317,6 +412,15 @@ TEST(DarpPlanner, RejectsOptionsOutOfRange) {
   o = {};
   o.random_level = std::nan("");
   EXPECT_THAT(message(o), HasSubstr("random_level"));
+  o = {};
+  o.balance_check = 0;
+  EXPECT_THAT(message(o), HasSubstr("balance_check: expected 1 or more, found 0"));
+  o = {};
+  o.balance_patience = 0;
+  EXPECT_THAT(message(o), HasSubstr("balance_patience: expected 1 or more, found 0"));
+  o = {};
+  o.connect_patience = 0;
+  EXPECT_THAT(message(o), HasSubstr("connect_patience: expected 1 or more, found 0"));
   EXPECT_EQ(message(DarpOptions{}), "no error");
 }
 

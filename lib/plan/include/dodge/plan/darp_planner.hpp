@@ -104,6 +104,23 @@ struct DarpOptions {
   // iteration's own largest subarea; `dodge plan --darp-own` and `dodge bench`'s darp:own rows give
   // DARP's own assignment.
   bool balance = true;
+  // With balance: every this many iterations, the most balanced connected assignment met since
+  // the last check goes through the pass (the best result is kept), and the run ends as soon as a
+  // result reaches what no plan can beat: ceil(F / m) cells, or the passage bound
+  // (bottleneck.hpp) where that binds. The iteration has then done its part: on floors with walls
+  // it may never converge by itself, while the pass finishes what it met early. At least 1.
+  int balance_check = 1000;
+  // With balance: the run also ends at a check this many iterations after the kept result's
+  // largest subarea last fell. On terrains (20 each at 20x20 with 4-20 robots and 49x49 with
+  // 8-20) the longest such wait that still ended in a fall was 33,000 iterations (20x20 with 20
+  // robots); on the depot floor of configs/maps 35,000. At least 1.
+  int balance_patience = 40000;
+  // With balance: when no iteration has had every region connected after this many, the run goes
+  // on with the geodesic variant at once (its first assignment is connected), not after the
+  // whole budget as DARP's own does: on floors with walls between rooms that are near in a
+  // straight line, Euclidean regions may never all connect. On those terrains the first
+  // connected assignment came after at most 5,687 iterations (20x20 with 18 robots). At least 1.
+  int connect_patience = 8000;
 };
 
 // The options of a named variant: "dodge" (DarpOptions{}), "reference" (the authors' Python
@@ -116,19 +133,25 @@ DarpOptions darpVariant(std::string_view name, std::string_view field);
 struct DarpResult {
   Partition partition;
   int iterations = 0;       // assignments evaluated, over all rounds
-  int threshold_cells = 0;  // the t that was met: |k_i - f| < t for every robot (1: rounding limit)
+  // The t that was met: |k_i - f| < t for every robot (1: rounding limit); where the balance checks
+  // end the run, that of the most balanced connected assignment the iteration had met.
+  int threshold_cells = 0;
   bool connected = true;    // false only inside the solver: no iteration had every region connected
   // No iteration of the chosen variant had every region connected (Euclidean distances can keep
   // a region split across a wall), so the answer is the geodesic variant's.
   bool geodesic_fallback = false;
+  int fallback_after = 0;  // with geodesic_fallback: the iterations before the geodesic variant took over
   // The run reached total_iterations: the answer is the most balanced connected assignment met
   // (threshold_cells says how far from the rounding limit), not one the rounds converged to.
   bool budget_spent = false;
   int iteration_budget = 0;  // the total_iterations that applied
-  // With DarpOptions::balance: the largest subarea of the iteration's own answer (cells), and how
-  // many cells the balance pass moved (0 without it).
+  // With DarpOptions::balance: the largest subarea of the iteration's assignment that the answer
+  // was balanced from (cells), and how many cells the balance pass moved on it (0 without it).
   int own_largest = 0;
   int balance_moves = 0;
+  int balance_runs = 0;            // assignments that went through the pass
+  bool balance_ended = false;      // a check ended the run: at the target, or balance_patience
+  bool balance_at_target = false;  // the answer is at ceil(F / m) or the passage bound: optimal
 };
 
 class DarpPlanner final : public Planner {
@@ -149,8 +172,6 @@ class DarpPlanner final : public Planner {
   const DarpOptions& options() const { return options_; }
 
  private:
-  DarpResult iterate(const Problem& problem) const;  // DARP's own answer, before any balance pass
-
   DarpOptions options_;
 };
 
