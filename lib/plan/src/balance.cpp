@@ -451,9 +451,11 @@ std::pair<std::size_t, long long> spread(const Partition& p) {
 // Look-ahead: settles per balanceSubareas call, at most kLookaheadSettles and at most
 // kLookaheadCellSettles / cells (each settles a copy of the partition: on a 256 x 256 map that is
 // tens of milliseconds), how many hand-overs deep a trial goes and how many trials each depth
-// keeps. A warehouse floor (1,141 cells, 12 robots) reaches the rounding limit within these on 7
-// of 8 random starts in about a second.
-constexpr int kLookaheadSettles = 256;
+// keeps. With 256 settles a warehouse floor (1,141 cells, 12 robots) reached the rounding limit
+// on 7 of 8 random starts in about a second; with 1024 on all 8 (the eighth in 1.9 s), and the
+// learned planner's worst 20x20 plans with 12 / 16 robots came from 1.1333 / 1.1111 to the limit
+// (README, "Maps"). 2048 gained nothing more there.
+constexpr int kLookaheadSettles = 1024;
 constexpr long kLookaheadCellSettles = 4'000'000;
 constexpr int kLookaheadDepth = 3;
 constexpr std::size_t kLookaheadBeam = 4;
