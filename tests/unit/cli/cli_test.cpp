@@ -409,7 +409,7 @@ TEST(Cli, BenchDodgeStagesMatchThePlansWithThoseSwitches) {
 }
 
 // DARP's default adds the balance pass: the bench reports DARP's own assignment beside it
-// (darp:own, what `--darp-own` gives), from the same run.
+// (darp:own, what `--darp-own` gives), planned by itself.
 TEST(Cli, BenchDarpOwnRowsAreTheAssignmentsOfDarpOwn) {
   const TempDir dir;
   const std::string staged = benchRuns(dir, "staged", "darp", "12x12", "6,9", {});
