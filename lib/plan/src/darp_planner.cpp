@@ -35,9 +35,10 @@ constexpr std::size_t kDirectSources = 6;
 // cut search costs about as much as a converged run on an open terrain).
 class Finisher {
  public:
-  Finisher(const Problem& problem, int patience)
+  Finisher(const Problem& problem, const DarpOptions& options)
       : problem_(problem),
-        patience_(patience),
+        check_(options.balance_check),
+        patience_(options.balance_patience),
         target_((problem.grid->freeCount() + static_cast<int>(problem.starts.size()) - 1) /
                 static_cast<int>(problem.starts.size())) {}
 
@@ -45,7 +46,7 @@ class Finisher {
   // run; keeps the result when its largest subarea, then its sum of squared sizes, is smaller than
   // the kept one's.
   void offer(Partition own, long long iteration) {
-    if (offered_ && sameCells(own, last_offered_)) return;
+    if (offered_ && own == last_offered_) return;
     offered_ = true;
     last_offered_ = own;
     ++runs_;
@@ -73,6 +74,8 @@ class Finisher {
     }
   }
 
+  // A check falls on this iteration of a solver's run (counted from its first).
+  bool due(int iterations) const { return iterations % check_ == 0; }
   // The kept result is at the target: no plan has a smaller largest subarea.
   bool atTarget() const { return kept_ && largest_ <= target_; }
   // The kept result's largest subarea has not fallen for balance_patience iterations up to `iteration`.
@@ -88,15 +91,8 @@ class Finisher {
   }
 
  private:
-  static bool sameCells(const Partition& a, const Partition& b) {
-    if (a.subareas.size() != b.subareas.size()) return false;
-    for (std::size_t k = 0; k < a.subareas.size(); ++k) {
-      if (a.subareas[k].cells != b.subareas[k].cells) return false;
-    }
-    return true;
-  }
-
   const Problem& problem_;
+  int check_ = 1;
   int patience_ = 0;
   long long fell_at_ = 0;
   bool offered_ = false;
@@ -575,6 +571,10 @@ DarpResult DarpSolver::run() {
                               ? options_.total_iterations
                               : std::max(1LL, static_cast<long long>(6e9 / (static_cast<double>(f_) * m_)));
   result.iteration_budget = static_cast<int>(std::min<long long>(total, std::numeric_limits<int>::max()));
+  // With the checks: no connected assignment yet after connect_patience iterations.
+  const auto unconnectedTooLong = [&] {
+    return finisher_ != nullptr && best_worst_ == kInf && result.iterations >= options_.connect_patience;
+  };
   auto answer = [&](const std::vector<int>& owner, double worst) {
     result.threshold_cells = static_cast<int>(std::floor(worst + 1e-9)) + 1;
     result.partition = partition(owner);
@@ -602,7 +602,7 @@ DarpResult DarpSolver::run() {
           best_offered_ = false;
         }
       }
-      if (finisher_ != nullptr && result.iterations % options_.balance_check == 0) {
+      if (finisher_ != nullptr && finisher_->due(result.iterations)) {
         const long long at = static_cast<long long>(spent_) + result.iterations;
         if (!best_offered_ && best_worst_ < kInf) {
           best_offered_ = true;
@@ -613,7 +613,7 @@ DarpResult DarpSolver::run() {
           break;
         }
       }
-      if (finisher_ != nullptr && best_worst_ == kInf && result.iterations >= options_.connect_patience) break;
+      if (unconnectedTooLong()) break;
       correctFairShares(threshold);
       for (int r = 0; r < m_; ++r) {
         if (components_[static_cast<std::size_t>(r)] > 1) correctConnectivity(r);
@@ -622,7 +622,7 @@ DarpResult DarpSolver::run() {
       if (result.iterations % kRescalePeriod == 0) rescale();
     }
     if (result.budget_spent || result.balance_ended) break;
-    if (finisher_ != nullptr && best_worst_ == kInf && result.iterations >= options_.connect_patience) break;
+    if (unconnectedTooLong()) break;
   }
   // Reached with geodesic distances only after the last threshold: their first assignment is
   // connected (the cell before x on a shortest path from x's robot goes to the same robot), so
@@ -702,8 +702,6 @@ DarpResult iterate(const Problem& problem, const DarpOptions& options, Finisher*
   const int budget = result.iteration_budget;
   DarpOptions geodesic = darpVariant("geodesic", "darp-variant");
   geodesic.total_iterations = std::max(1, budget - spent);
-  geodesic.balance_check = options.balance_check;
-  geodesic.balance_patience = options.balance_patience;
   result = DarpSolver(problem, geodesic, finisher, spent).run();
   result.iterations += spent;
   result.iteration_budget = budget;
@@ -722,7 +720,7 @@ DarpResult DarpPlanner::solve(const Problem& problem) const {
     }
     return result;
   }
-  Finisher finisher(problem, options_.balance_patience);
+  Finisher finisher(problem, options_);
   DarpResult result = iterate(problem, options_, &finisher);
   // The iteration's last answer also goes through the pass, unless a checked one is already at
   // the target or the run ended on the checks.

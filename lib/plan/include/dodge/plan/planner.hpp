@@ -22,11 +22,13 @@ struct Problem {
 // T_i of the paper: the cells robot i must cover, sorted ascending, no duplicates.
 struct Subarea {
   std::vector<map::CellId> cells;
+  bool operator==(const Subarea&) const = default;
 };
 
 // T = {T_1, ..., T_m}: subareas[k] belongs to robot k.
 struct Partition {
   std::vector<Subarea> subareas;
+  bool operator==(const Partition&) const = default;
 };
 
 class Planner {
