@@ -23,9 +23,21 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
+      <!-- sendBufferSize: a peer out of range makes the kernel queue every datagram to it until
+           ARP gives up (3 s), up to net.ipv4.neigh.*.unres_qlen_bytes (208 KiB) per peer, and those
+           datagrams count against the sending socket. Fast DDS sends to every peer through one
+           socket, so with the kernel's default buffer (208 KiB) one unreachable peer filled it and
+           every send of the node, to reachable peers too, waited: in the split drills both halves'
+           loops and heartbeats stopped for 0.4-1.2 s before the heal (and a healthy robot was held
+           dead, or the monitor ended the mission). 4 MiB holds the queues of 19 unreachable peers;
+           Linux caps it at net.core.wmem_max, which dodge-agent names in its log when it is
+           smaller (README "The fleet on a network"). A non-blocking send drops instead of
+           waiting, but drops to reachable peers as well: robots of the same half were then held
+           dead. -->
       <transport_descriptor>
         <transport_id>dodge_udp_lan</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

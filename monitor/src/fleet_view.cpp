@@ -149,13 +149,17 @@ void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point n
     return;
   }
   RobotView& robot = robots_[static_cast<std::size_t>(index)];
+  // The same beat again is a busy robot's beacon (DdsNode::keepBeating: its loop is in a long
+  // computation): it is alive now and says nothing new, so only its liveness is taken.
+  const bool repeated =
+      robot.heard && message.incarnation == robot.incarnation && message.sequence_number == robot.sequence_number;
   if (robot.heard && message.incarnation != robot.incarnation) {
     // A late beat of the incarnation before a restart is old news, not another restart.
     if (robot.restarts > 0 && message.incarnation == robot.previous_incarnation) return;
     robot.previous_incarnation = robot.incarnation;
     ++robot.restarts;
-  } else if (robot.heard && message.sequence_number <= robot.sequence_number) {
-    return;  // repeated or overtaken by a newer one
+  } else if (robot.heard && message.sequence_number < robot.sequence_number) {
+    return;  // overtaken by a newer one
   }
   // Heard after it was declared dead (a stopped process resumed, or a restarted one), even if
   // only to say that it leaves.
@@ -167,7 +171,7 @@ void FleetView::onHeartbeat(const agent::Heartbeat& message, Clock::time_point n
   robot.heard = true;
   robot.incarnation = message.incarnation;
   robot.sequence_number = message.sequence_number;
-  robot.state = message.state;
+  if (!repeated) robot.state = message.state;
   robot.last_heard = now;
   accepted(now);
 }

@@ -107,10 +107,11 @@ gtest_discover_tests(security_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS drill
              ENVIRONMENT "FASTRTPS_DEFAULT_PROFILES_FILE=${dodge_loopback_profile}")
 
-# DdsNode between two participants in one process (the joining hold).
+# DdsNode between two participants in one process (the joining hold), and its send-buffer advice.
 add_executable(dds_node_test dds_node_test.cpp)
 target_link_libraries(dds_node_test PRIVATE dodge::dds GTest::gtest GTest::gtest_main)
 target_include_directories(dds_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(dds_node_test PRIVATE DODGE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 dodge_set_warnings(dds_node_test)
 gtest_discover_tests(dds_node_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS system

@@ -1,9 +1,13 @@
 // DdsNode's own behaviour between two real participants on loopback: a joining robot is not
-// heard until its choices are matched with its peers (holdJoiningHeartbeatsUntilMatched).
+// heard until its choices are matched with its peers (holdJoiningHeartbeatsUntilMatched). And what
+// it says of a small send buffer off loopback (sendBufferAdvice), which lan.xml avoids.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <optional>
 #include <thread>
 #include <variant>
@@ -75,6 +79,36 @@ TEST(DdsNode, TheHoldEndsWhenEveryPeerIsMatched) {
   EXPECT_TRUE(heardWithin(a, b, 0, heartbeat_state::kPlanning, 5000ms));
   EXPECT_TRUE(a.holdOver());
   EXPECT_TRUE(a.matchedAllPeers());
+}
+
+TEST(SendBufferAdvice, NothingWhenTheKernelGrantsWhatLanXmlAsks) {
+  using dodge::agent::kLanSendBuffer;
+  EXPECT_EQ(dodge::agent::sendBufferAdvice(kLanSendBuffer, 212992, kLanSendBuffer), "");
+  EXPECT_EQ(dodge::agent::sendBufferAdvice(0, kLanSendBuffer, 212992), "") << "a large default is enough";
+}
+
+TEST(SendBufferAdvice, NamesTheSizeGrantedAndWhatCapsIt) {
+  using dodge::agent::kLanSendBuffer;
+  const std::string capped = dodge::agent::sendBufferAdvice(kLanSendBuffer, 212992, 212992);
+  EXPECT_NE(capped.find("send buffer 212992 bytes (sendBufferSize 4194304 capped by net.core.wmem_max)"), std::string::npos)
+      << capped;
+  EXPECT_NE(capped.find("sysctl net.core.wmem_max=4194304"), std::string::npos) << capped;
+  const std::string by_default = dodge::agent::sendBufferAdvice(0, 212992, kLanSendBuffer);
+  EXPECT_NE(by_default.find("send buffer 212992 bytes (the kernel's default, net.core.wmem_default)"), std::string::npos)
+      << by_default;
+  const std::string asked = dodge::agent::sendBufferAdvice(65536, 212992, kLanSendBuffer);
+  EXPECT_NE(asked.find("send buffer 65536 bytes (the profile's sendBufferSize)"), std::string::npos) << asked;
+}
+
+// The profile for real fleets asks for the buffer the advice names.
+TEST(SendBufferAdvice, LanXmlAsksForIt) {
+  std::ifstream in(DODGE_CONFIGS_DIR "/dds/lan.xml");
+  ASSERT_TRUE(in) << "configs/dds/lan.xml: cannot be read";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("<sendBufferSize>" + std::to_string(dodge::agent::kLanSendBuffer) + "</sendBufferSize>"),
+            std::string::npos)
+      << "configs/dds/lan.xml: its UDPv4 transport has no sendBufferSize of " << dodge::agent::kLanSendBuffer;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -90,6 +91,28 @@ std::string loopbackTransports(const dds::DomainParticipantQos& qos) {
     }
   }
   return udp + (shm ? ", SHM" : "");
+}
+
+// A number from a /proc/sys file, or nothing when it cannot be read (another kernel, a sandbox).
+std::optional<std::uint64_t> kernelSetting(const char* path) {
+  std::ifstream in(path);
+  std::uint64_t value = 0;
+  if (in >> value) return value;
+  return std::nullopt;
+}
+
+// The advice for the first UDPv4 transport of an off-loopback `qos` whose send buffer is small.
+std::string sendBufferNote(const dds::DomainParticipantQos& qos) {
+  const auto wmem_default = kernelSetting("/proc/sys/net/core/wmem_default");
+  const auto wmem_max = kernelSetting("/proc/sys/net/core/wmem_max");
+  if (!wmem_default || !wmem_max) return {};
+  for (const auto& t : qos.transport().user_transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      const std::string advice = sendBufferAdvice(u->sendBufferSize, *wmem_default, *wmem_max);
+      if (!advice.empty()) return advice;
+    }
+  }
+  return {};
 }
 
 // --- endpoints --------------------------------------------------------------------------------
@@ -475,6 +498,9 @@ DdsNode::DdsNode(int domain, const std::string& name, DdsRole role, const DdsPro
   }
   impl_->summary = violation.empty() ? "loopback only (" + loopbackTransports(qos) + "), profile " + profile.file.string()
                                      : "profile " + profile.file.string() + ": " + violation;
+  if (!violation.empty()) {
+    if (const std::string note = sendBufferNote(qos); !note.empty()) impl_->summary += "; " + note;
+  }
   qos.name(name);
   if (security) {
     checkIdentityFiles(security->files, security->identity);
@@ -610,6 +636,19 @@ bool DdsNode::flush(std::chrono::milliseconds timeout) {
 
 std::size_t DdsNode::wait(std::vector<Message>& out, std::chrono::milliseconds timeout) {
   return impl_->inbox.wait(out, timeout);
+}
+
+std::string sendBufferAdvice(std::uint64_t requested, std::uint64_t wmem_default, std::uint64_t wmem_max) {
+  const std::uint64_t granted = requested == 0 ? wmem_default : std::min(requested, wmem_max);
+  if (granted >= kLanSendBuffer) return {};
+  const std::string why = requested == 0 ? "the kernel's default, net.core.wmem_default"
+                          : requested > wmem_max
+                              ? "sendBufferSize " + std::to_string(requested) + " capped by net.core.wmem_max"
+                              : "the profile's sendBufferSize";
+  return "send buffer " + std::to_string(granted) + " bytes (" + why + "): below " + std::to_string(kLanSendBuffer) +
+         " a peer out of range holds up every send of this node for up to 3 s; set sendBufferSize " +
+         std::to_string(kLanSendBuffer) + " and sysctl net.core.wmem_max=" + std::to_string(kLanSendBuffer) +
+         " (README \"The fleet on a network\")";
 }
 
 const std::string& DdsNode::transportSummary() const { return impl_->summary; }

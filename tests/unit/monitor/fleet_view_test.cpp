@@ -276,7 +276,6 @@ TEST(FleetView, HeartbeatsRecordRestartsAndIgnoreOlderOnes) {
   const Clock::time_point t1 = f.now + milliseconds(100);
   f.view.onHeartbeat(f.beat(2, 5, hs::kExecuting, 11), t1);
   f.view.onHeartbeat(f.beat(2, 3, hs::kPlanning, 11), t1 + milliseconds(100));  // overtaken
-  f.view.onHeartbeat(f.beat(2, 5, hs::kPlanning, 11), t1 + milliseconds(100));  // repeated
   const RobotView& r = f.view.robots()[2];
   EXPECT_EQ(r.state, hs::kExecuting);
   EXPECT_EQ(r.last_heard, t1);
@@ -294,6 +293,25 @@ TEST(FleetView, HeartbeatsRecordRestartsAndIgnoreOlderOnes) {
   EXPECT_EQ(r.state, hs::kPlanning);
   EXPECT_EQ(f.view.restarts(), 1);
   EXPECT_EQ(reportJson(f.view, t1)["restarts"], 1);
+  EXPECT_EQ(f.view.rejectedTotal(), 0U);
+}
+
+// A robot whose loop is busy for longer than the dead-peer timeout (a long post-pass) repeats its
+// last beat from another thread (DdsNode::keepBeating): the monitor keeps it alive, as its peers
+// do, and takes nothing else from the repeat.
+TEST(FleetView, ARepeatedHeartbeatKeepsABusyRobotAlive) {
+  Fleet f;
+  const milliseconds dead_after(f.mission.timing.dead_after_ms);
+  f.view.onHeartbeat(f.beat(1, 7, hs::kPlanning, 11), f.now);
+  for (int k = 1; k <= 3; ++k) f.view.onHeartbeat(f.beat(1, 7, hs::kPlanning, 11), f.now + k * dead_after / 2);
+  const RobotView& r = f.view.robots()[1];
+  EXPECT_TRUE(f.view.alive(r, f.now + 2 * dead_after - milliseconds(1)));
+  EXPECT_EQ(r.last_heard, f.now + 3 * dead_after / 2);
+  EXPECT_EQ(r.state, hs::kPlanning);
+  // A repeat that says another state is not the beacon's: the state stays what beat 7 said.
+  f.view.onHeartbeat(f.beat(1, 7, hs::kExecuting, 11), f.now + 2 * dead_after);
+  EXPECT_EQ(r.state, hs::kPlanning);
+  EXPECT_EQ(f.view.restarts(), 0);
   EXPECT_EQ(f.view.rejectedTotal(), 0U);
 }
 

@@ -51,6 +51,17 @@ std::filesystem::path defaultLoopbackProfile();
 DdsProfileChoice selectDdsProfile(const std::optional<std::filesystem::path>& requested,
                                   const std::filesystem::path& loopback_default);
 
+// The send buffer a UDP transport off loopback should get (configs/dds/lan.xml): Linux queues the
+// datagrams to a peer out of range until ARP gives up, up to 208 KiB per peer, against the one
+// socket a participant sends through; below this every send of the node waits while one peer is
+// unreachable.
+inline constexpr std::uint64_t kLanSendBuffer = 4194304;
+
+// What to tell the user about the send buffer of a UDP transport off loopback, or "" when it is
+// large enough: `requested` is the profile's sendBufferSize (0: the kernel's default,
+// `wmem_default`), which Linux caps at `wmem_max` (net.core.wmem_max).
+std::string sendBufferAdvice(std::uint64_t requested, std::uint64_t wmem_default, std::uint64_t wmem_max);
+
 // One robot's route as a ROS 2 nav_msgs/msg/Path: poses in the map's world frame, each a
 // position (z 0) and a heading about z.
 struct RoutePath {
