@@ -1,6 +1,5 @@
 #include "dodge/agent/robot.hpp"
 
-#include <chrono>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -154,11 +153,10 @@ void Robot::afterProtocolStep(Clock::time_point now) {
     planning_started_ = now;
     transition(RobotTransition::fleet_heard);
   }
-  const auto recording = Clock::now();
-  if (!recorder_.recordIfPlanned(protocol_, ledger_)) return;
-  // Synchronous on every replica; a long one shows as "was not running" and the beacon covers it.
-  log("epoch " + std::to_string(protocol_.epoch()) + ": post-passes and routes in " +
-      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - recording).count()) + " ms");
+  const auto recorded = recorder_.recordIfPlanned(protocol_, ledger_);
+  if (!recorded) return;
+  // A long one shows as "was not running"; the beacon keeps this robot heard meanwhile.
+  log("epoch " + std::to_string(protocol_.epoch()) + ": post-passes and routes in " + std::to_string(recorded->count()) + " ms");
   if (protocol_.epoch() == 0) planning_ended_ = now;
   if (!protocol_.participating()) return;
   const FleetLedger::Assignment& mine = ledger_.assignment(my_index_);

@@ -4,7 +4,9 @@
 // sizes: plan/balance.hpp), which are the same on every robot because the replicas are. The
 // ledger builds every participant's route from it (replan.hpp), the executor drives this robot's.
 
+#include <chrono>
 #include <cstdint>
+#include <optional>
 
 #include "dodge/agent/protocol.hpp"
 #include "dodge/agent/replan.hpp"
@@ -18,9 +20,9 @@ class PlanRecorder {
   explicit PlanRecorder(const config::Mission& mission) : mission_(&mission) {}
 
   // When `protocol` has finished planning an epoch whose plan is not recorded yet (an older
-  // epoch planned again after a switch of commits is not): records it in `ledger`. True when it
-  // recorded.
-  bool recordIfPlanned(const Protocol& protocol, FleetLedger& ledger);
+  // epoch planned again after a switch of commits is not): records it in `ledger`. Returns how
+  // long that took (the post-passes and routes, synchronous on every replica) when it recorded.
+  std::optional<std::chrono::milliseconds> recordIfPlanned(const Protocol& protocol, FleetLedger& ledger);
   // Some epoch's plan is recorded.
   bool recordedAny() const { return next_epoch_ > 0; }
 
