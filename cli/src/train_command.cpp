@@ -30,6 +30,10 @@ constexpr const char* kTrainHelp =
     "  --batch N             episodes per update (default 32)\n"
     "  --lr X                Adam learning rate (default 3e-4)\n"
     "  --beta X              baseline decay (default 0.9)\n"
+    "  --group K             play each terrain K times; an episode's baseline is the mean of\n"
+    "                        the other K - 1 (default 1: the EMA baseline); divides --batch;\n"
+    "                        may change when resuming\n"
+    "  --clip X              gradient-norm clip, 0 for none (default 5)\n"
     "  --threshold X         add a robot when the baseline reaches -X * coverable cells (0.05)\n"
     "  --stage-episodes N    also add a robot after N episodes in a stage (default 20000)\n"
     "  --min-robots N        first curriculum stage (default 3)\n"
@@ -72,7 +76,8 @@ std::vector<int> sizes(const std::string& text) {
 int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
-                   "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma"},
+                   "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
+                   "--group", "--clip"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -93,6 +98,8 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.stage_episodes = args.integer("--stage-episodes", 0, 1LL << 40, o.stage_episodes);
   o.curriculum = !args.has("--no-curriculum");
   o.mix_sizes = args.has("--mix-sizes");
+  o.group = static_cast<int>(args.integer("--group", 1, 100000, o.group));
+  o.clip_norm = args.number("--clip", 0, 1e9, o.clip_norm);
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");

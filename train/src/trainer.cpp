@@ -63,7 +63,7 @@ struct Trainer::State {
   int threads = 1;
   PolicyParams<float> params, adam_m, adam_v, grad;
   std::vector<PolicyParams<float>> worker_grads;
-  std::vector<policy::EpisodeRunner<float>> runners;
+  std::vector<policy::EpisodeRunner<float>> runners;  // group runners per worker, worker-major
   long long update = 0;
   long long episodes = 0;
   long long adam_step = 0;
@@ -106,7 +106,7 @@ void Trainer::State::saveCheckpoint() const {
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
               // Like the learning rate, gamma and the guidance rule may change when a run resumes;
               // recorded so that a checkpoint says what it was last trained with.
-              {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}};
+              {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}, {"group", options.group}};
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
     f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);
@@ -142,17 +142,24 @@ void Trainer::State::loadCheckpoint() {
   update = get("update");
   episodes = get("episodes");
   adam_step = get("adam_step");
-  robots = static_cast<int>(get("robots"));
+  const std::int64_t stage_field = get("robots");
+  if (stage_field < 1 || stage_field >= static_cast<std::int64_t>(baselines.size())) {
+    throw InputError(source + ": field 'robots': expected a team size from 1 to " + std::to_string(baselines.size() - 1) +
+                     ", found " + std::to_string(stage_field));
+  }
+  const auto stage = static_cast<std::size_t>(stage_field);
   stage_start = get("stage_start");
-  baselines[static_cast<std::size_t>(robots)] = fromBits(get("baseline_bits"));
-  baseline_valid[static_cast<std::size_t>(robots)] = get("baseline_valid") != 0 ? 1 : 0;
+  baselines[stage] = fromBits(get("baseline_bits"));
+  baseline_valid[stage] = get("baseline_valid") != 0 ? 1 : 0;
   // Other sizes' baselines (mixed team sizes); a checkpoint without them has the stage's only.
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     const auto it = f.fields.find("baseline_bits_" + std::to_string(m));
-    if (it == f.fields.end() || static_cast<int>(m) == robots) continue;
+    if (it == f.fields.end() || m == stage) continue;
     baselines[m] = fromBits(it->second);
     baseline_valid[m] = 1;
   }
+  // Without a curriculum the stage is --max-robots, whatever stage the checkpoint reached.
+  robots = options.curriculum ? static_cast<int>(stage) : options.max_robots;
   elapsed_before = fromBits(get("elapsed_bits"));
 }
 
@@ -166,8 +173,12 @@ Trainer::Trainer(TrainOptions options) : state_(std::make_unique<State>()) {
                      std::to_string(o.min_robots) + " to " + std::to_string(o.max_robots));
   }
   if (o.map_sizes.empty()) throw UsageError("train: map sizes: expected at least one size");
+  if (o.group < 1 || o.batch % o.group != 0) {
+    throw UsageError("train: group (episodes per terrain): expected a divisor of the batch (" + std::to_string(o.batch) +
+                     "), found " + std::to_string(o.group));
+  }
   s.threads = o.threads > 0 ? o.threads : std::max(1U, std::thread::hardware_concurrency());
-  s.threads = std::min(s.threads, o.batch);
+  s.threads = std::min(s.threads, o.batch / o.group);
   s.robots = o.curriculum ? o.min_robots : o.max_robots;
   s.baselines.assign(static_cast<std::size_t>(o.policy.max_robots) + 1, 0.0);
   s.baseline_valid.assign(static_cast<std::size_t>(o.policy.max_robots) + 1, 0);
@@ -178,7 +189,7 @@ Trainer::Trainer(TrainOptions options) : state_(std::make_unique<State>()) {
   s.grad.resize(o.policy);
   s.worker_grads.resize(static_cast<std::size_t>(s.threads));
   for (auto& g : s.worker_grads) g.resize(o.policy);
-  for (int w = 0; w < s.threads; ++w) s.runners.emplace_back(o.policy);
+  for (int r = 0; r < s.threads * o.group; ++r) s.runners.emplace_back(o.policy);
   std::filesystem::create_directories(o.out_dir);
   if (std::filesystem::exists(s.checkpointPath())) s.loadCheckpoint();
 }
@@ -197,39 +208,54 @@ int Trainer::State::drawTeamSize() const {
   return options.min_robots + static_cast<int>(pick.below(static_cast<std::uint64_t>(robots - options.min_robots + 1)));
 }
 
-// Plays the batch, worker w taking episodes w, w + W, ...; with `learn`, each worker sums the
-// REINFORCE gradient of its episodes into its own worker_grads entry.
+// Plays the batch, worker w taking the terrains (groups of `group` episodes) w, w + W, ...; with
+// `learn`, each worker sums the REINFORCE gradient of its episodes into its own worker_grads
+// entry. Episode e = g * K + k of a batch plays terrain g; its samples come from the terrain's
+// generator for k = 0 (so K = 1 is the run without groups) and from a stream of it otherwise.
 std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, double baseline) {
   const TrainOptions& o = options;
+  const int group = o.group;
   std::vector<EpisodeResult> results(static_cast<std::size_t>(o.batch));
   const long long first = episodes;
   const auto work = [&](int w) {
-    auto& runner = runners[static_cast<std::size_t>(w)];
     auto& worker_grad = worker_grads[static_cast<std::size_t>(w)];
     worker_grad.setZero();
     std::vector<float> coef(static_cast<std::size_t>(team_size));
-    for (int e = w; e < o.batch; e += threads) {
-      Rng rng = episodeRng(o.seed, first + e);
-      Scenario sc = drawScenario(rng, o.map_sizes, team_size, o.policy.max_robots);
-      policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, o.policy.envConfig(true));
-      runner.play(params, env, policy::Decoding::kSample, &rng, learn);
-      EpisodeResult& r = results[static_cast<std::size_t>(e)];
-      r.reward = env.reward();
-      r.uncovered = env.uncovered();
-      r.overlap = env.overlap();
-      r.lazy = runner.lazyDecisions();
-      r.decisions = runner.decisions();
-      r.coverable = sc.terrain.grid.freeCount();
-      if (!learn) continue;
-      // More than five robots: a random half of them learn from this episode (section V-B).
-      std::fill(coef.begin(), coef.end(), static_cast<float>(r.reward - baseline));
-      if (team_size > 5) {
-        std::vector<int> order(static_cast<std::size_t>(team_size));
-        for (int k = 0; k < team_size; ++k) order[static_cast<std::size_t>(k)] = k;
-        rng.shuffle(std::span<int>(order));
-        for (int k = team_size / 2; k < team_size; ++k) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 0.0F;
+    std::vector<Rng> rngs;
+    for (int g = w; g * group < o.batch; g += threads) {
+      Rng terrain_rng = episodeRng(o.seed, first + static_cast<long long>(g) * group);
+      Scenario sc = drawScenario(terrain_rng, o.map_sizes, team_size, o.policy.max_robots);
+      rngs.assign(1, terrain_rng);
+      for (int k = 1; k < group; ++k) rngs.emplace_back(streamSeed(Rng(terrain_rng).next(), static_cast<std::uint64_t>(k)));
+      double group_sum = 0;
+      for (int k = 0; k < group; ++k) {
+        auto& runner = runners[static_cast<std::size_t>(w * group + k)];
+        policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, o.policy.envConfig(true));
+        runner.play(params, env, policy::Decoding::kSample, &rngs[static_cast<std::size_t>(k)], learn);
+        EpisodeResult& r = results[static_cast<std::size_t>(g * group + k)];
+        r.reward = env.reward();
+        r.uncovered = env.uncovered();
+        r.overlap = env.overlap();
+        r.lazy = runner.lazyDecisions();
+        r.decisions = runner.decisions();
+        r.coverable = sc.terrain.grid.freeCount();
+        group_sum += r.reward;
       }
-      runner.gradient(params, coef, worker_grad);
+      if (!learn) continue;
+      for (int k = 0; k < group; ++k) {
+        const double reward = results[static_cast<std::size_t>(g * group + k)].reward;
+        const double b = group > 1 ? (group_sum - reward) / (group - 1) : baseline;
+        Rng& rng = rngs[static_cast<std::size_t>(k)];
+        // More than five robots: a random half of them learn from this episode (section V-B).
+        std::fill(coef.begin(), coef.end(), static_cast<float>(reward - b));
+        if (team_size > 5) {
+          std::vector<int> order(static_cast<std::size_t>(team_size));
+          for (int i = 0; i < team_size; ++i) order[static_cast<std::size_t>(i)] = i;
+          rng.shuffle(std::span<int>(order));
+          for (int i = team_size / 2; i < team_size; ++i) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = 0.0F;
+        }
+        runners[static_cast<std::size_t>(w * group + k)].gradient(params, coef, worker_grad);
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -304,8 +330,10 @@ BatchStats Trainer::step() {
   const int batch = s.options.batch;
   const int robots = s.drawTeamSize();
   const auto team = static_cast<std::size_t>(robots);
-  // A batch of a size without a baseline yet only measures it (eq. 13 needs b).
-  const bool learn = s.baseline_valid[team] != 0;
+  // A batch of a size without a baseline yet only measures it (eq. 13 needs b); groups carry
+  // their own baselines.
+  const bool had_baseline = s.baseline_valid[team] != 0;
+  const bool learn = had_baseline || s.options.group > 1;
   const std::vector<EpisodeResult> results = s.rollout(robots, learn, s.baselines[team]);
 
   BatchStats st;
@@ -328,7 +356,7 @@ BatchStats Trainer::step() {
     const double clip_norm = s.options.clip_norm;
     s.adamStep(clip_norm > 0 && st.grad_norm > clip_norm ? static_cast<float>(clip_norm / st.grad_norm) : 1.0F);
   }
-  s.updateBaseline(team, learn, st.mean_reward);
+  s.updateBaseline(team, had_baseline, st.mean_reward);
   s.episodes += batch;
   ++s.update;
   st.update = s.update;

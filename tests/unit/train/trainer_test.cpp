@@ -31,22 +31,51 @@ TrainOptions smallRun(const std::filesystem::path& out) {
   return o;
 }
 
-// A short run must raise the greedy team reward on fixed scenarios it never trained on.
-TEST(Trainer, ShortRunRaisesTheRewardOfTheUntrainedPolicy) {
-  TempDir dir;
-  Trainer trainer(smallRun(dir.path()));
+// 120 updates of a small run must raise the greedy team reward on fixed scenarios it never
+// trained on.
+void expectAShortRunLearns(const TrainOptions& options, const char* label) {
+  Trainer trainer(options);
   const double before = trainer.evaluate(24, 777, 3, 6);
   for (int u = 0; u < 120; ++u) trainer.step();
   const double after = trainer.evaluate(24, 777, 3, 6);
-  std::printf("[ trainer  ] greedy team reward on 24 fixed 6x6 scenarios: %.2f -> %.2f\n", before, after);
+  std::printf("[ trainer  ] %s: greedy team reward on 24 fixed 6x6 scenarios: %.2f -> %.2f\n", label, before, after);
   EXPECT_GT(after, before + 3.0);
+}
+
+TEST(Trainer, ShortRunRaisesTheRewardOfTheUntrainedPolicy) {
+  TempDir dir;
+  expectAShortRunLearns(smallRun(dir.path()), "EMA baseline");
+}
+
+// The leave-one-out baseline of groups learns too, from its first batch (it needs no EMA).
+TEST(Trainer, GroupsOfEpisodesPerTerrainRaiseTheReward) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.group = 4;
+  expectAShortRunLearns(o, "groups of 4");
+}
+
+TEST(Trainer, RefusesAGroupThatDoesNotDivideTheBatch) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.group = 3;
+  try {
+    Trainer t(o);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("group (episodes per terrain): expected a divisor of the batch (16), found 3"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Checkpoint and resume: the same seed and threads give the same run, interrupted or not.
 TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
+  for (const int group : {1, 4}) {
   TempDir a;
   TempDir b;
   TrainOptions oa = smallRun(a.path());
+  oa.group = group;
   oa.episodes = 16 * 6;
   {
     Trainer t(oa);
@@ -54,6 +83,7 @@ TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
     t.run(stop, {});
   }
   TrainOptions ob = smallRun(b.path());
+  ob.group = group;
   ob.episodes = 16 * 3;
   {
     Trainer t(ob);
@@ -71,6 +101,7 @@ TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
   EXPECT_TRUE(pa.params.dec_v.isApprox(pb.params.dec_v, 0.0F));
   EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.svg"));
+  }
 }
 
 // Mixed team sizes: batches draw sizes from the first stage up to the current one, the same on
@@ -100,6 +131,31 @@ TEST(Trainer, MixedSizesDrawEveryTeamSizeUpToTheStage) {
   }
   EXPECT_EQ(seen[0], seen[1]);
   EXPECT_EQ(std::set<int>(seen[0].begin(), seen[0].end()), (std::set<int>{1, 2, 3}));
+}
+
+// A run resumed without the curriculum plays --max-robots, not the stage its checkpoint reached,
+// and keeps the baseline that stage had.
+TEST(Trainer, ResumingWithoutTheCurriculumPlaysTheLargestTeam) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.curriculum = true;
+  o.min_robots = 2;
+  o.max_robots = 3;
+  o.episodes = 16 * 2;
+  {
+    Trainer t(o);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+    EXPECT_EQ(t.robots(), 2);
+  }
+  o.curriculum = false;
+  o.mix_sizes = true;
+  o.episodes = 16 * 3;
+  Trainer resumed(o);
+  EXPECT_EQ(resumed.robots(), 3);
+  const BatchStats st = resumed.step();
+  EXPECT_GE(st.robots, 2);
+  EXPECT_LE(st.robots, 3);
 }
 
 TEST(Trainer, RefusesToResumeWithOtherOptions) {

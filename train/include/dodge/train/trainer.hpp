@@ -7,6 +7,7 @@
 //   training maps of 9x9 and 10x10 cells with 10% obstacles, 3 to 8 robots by curriculum (start
 //   at 3, add one when the baseline passes a threshold), ids drawn at random in [0, C_l);
 //   for more than 5 robots only half of the robots' experiences update the policy; Adam.
+// TrainOptions::group replaces the EMA baseline by the other episodes on the same terrain.
 // Episodes of a batch run in parallel, one single-threaded worker per core; episode e of the
 // run is drawn from a generator seeded by (seed, e), and worker w always takes the episodes
 // e = w mod W of a batch, so the same seed and thread count give the same run.
@@ -31,6 +32,12 @@ struct TrainOptions {
   double learning_rate = 3e-4;
   double beta = 0.9;          // baseline decay
   double clip_norm = 5.0;     // global gradient-norm clip, 0 for none
+  // Episodes per terrain. 1: every episode has its own terrain and the EMA baseline of eq. (13).
+  // K > 1: a batch is batch / K terrains, each played K times with its own samples, and each
+  // episode's baseline is the mean reward of the other K - 1 on its terrain (leave-one-out,
+  // Kool et al. 2019), so a hard terrain does not read as a bad choice. batch must be a
+  // multiple of K; may change when a run resumes.
+  int group = 1;
   int min_robots = 3;
   int max_robots = 8;
   bool curriculum = true;     // false: always max_robots robots
