@@ -56,6 +56,18 @@ Rng episodeRng(std::uint64_t seed, long long episode) {
   return Rng(seed * kGoldenGamma + static_cast<std::uint64_t>(episode) + 1);
 }
 
+// REINFORCE coefficients of one episode: R - b for every robot, except that with more than five
+// robots a random half of them learn from it (section V-B).
+void learnerCoefficients(std::vector<float>& coef, double advantage, Rng& rng) {
+  const int team_size = static_cast<int>(coef.size());
+  std::fill(coef.begin(), coef.end(), static_cast<float>(advantage));
+  if (team_size <= 5) return;
+  std::vector<int> order(static_cast<std::size_t>(team_size));
+  for (int i = 0; i < team_size; ++i) order[static_cast<std::size_t>(i)] = i;
+  rng.shuffle(std::span<int>(order));
+  for (int i = team_size / 2; i < team_size; ++i) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = 0.0F;
+}
+
 }  // namespace
 
 struct Trainer::State {
@@ -226,7 +238,8 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
       Rng terrain_rng = episodeRng(o.seed, first + static_cast<long long>(g) * group);
       Scenario sc = drawScenario(terrain_rng, o.map_sizes, team_size, o.policy.max_robots);
       rngs.assign(1, terrain_rng);
-      for (int k = 1; k < group; ++k) rngs.emplace_back(streamSeed(Rng(terrain_rng).next(), static_cast<std::uint64_t>(k)));
+      const std::uint64_t member_seed = Rng(terrain_rng).next();
+      for (int k = 1; k < group; ++k) rngs.emplace_back(streamSeed(member_seed, static_cast<std::uint64_t>(k)));
       double group_sum = 0;
       for (int k = 0; k < group; ++k) {
         auto& runner = runners[static_cast<std::size_t>(w * group + k)];
@@ -245,15 +258,7 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
       for (int k = 0; k < group; ++k) {
         const double reward = results[static_cast<std::size_t>(g * group + k)].reward;
         const double b = group > 1 ? (group_sum - reward) / (group - 1) : baseline;
-        Rng& rng = rngs[static_cast<std::size_t>(k)];
-        // More than five robots: a random half of them learn from this episode (section V-B).
-        std::fill(coef.begin(), coef.end(), static_cast<float>(reward - b));
-        if (team_size > 5) {
-          std::vector<int> order(static_cast<std::size_t>(team_size));
-          for (int i = 0; i < team_size; ++i) order[static_cast<std::size_t>(i)] = i;
-          rng.shuffle(std::span<int>(order));
-          for (int i = team_size / 2; i < team_size; ++i) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = 0.0F;
-        }
+        learnerCoefficients(coef, reward - b, rngs[static_cast<std::size_t>(k)]);
         runners[static_cast<std::size_t>(w * group + k)].gradient(params, coef, worker_grad);
       }
     }

@@ -72,35 +72,35 @@ TEST(Trainer, RefusesAGroupThatDoesNotDivideTheBatch) {
 // Checkpoint and resume: the same seed and threads give the same run, interrupted or not.
 TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
   for (const int group : {1, 4}) {
-  TempDir a;
-  TempDir b;
-  TrainOptions oa = smallRun(a.path());
-  oa.group = group;
-  oa.episodes = 16 * 6;
-  {
-    Trainer t(oa);
+    TempDir a;
+    TempDir b;
+    TrainOptions oa = smallRun(a.path());
+    oa.group = group;
+    oa.episodes = 16 * 6;
+    {
+      Trainer t(oa);
+      std::atomic<bool> stop{false};
+      t.run(stop, {});
+    }
+    TrainOptions ob = smallRun(b.path());
+    ob.group = group;
+    ob.episodes = 16 * 3;
+    {
+      Trainer t(ob);
+      std::atomic<bool> stop{false};
+      t.run(stop, {});
+    }
+    ob.episodes = 16 * 6;
+    Trainer resumed(ob);
+    EXPECT_EQ(resumed.episodes(), 48);
     std::atomic<bool> stop{false};
-    t.run(stop, {});
-  }
-  TrainOptions ob = smallRun(b.path());
-  ob.group = group;
-  ob.episodes = 16 * 3;
-  {
-    Trainer t(ob);
-    std::atomic<bool> stop{false};
-    t.run(stop, {});
-  }
-  ob.episodes = 16 * 6;
-  Trainer resumed(ob);
-  EXPECT_EQ(resumed.episodes(), 48);
-  std::atomic<bool> stop{false};
-  resumed.run(stop, {});
-  const auto pa = policy::loadPolicy(a.path() / "policy.bin");
-  const auto pb = policy::loadPolicy(b.path() / "policy.bin");
-  EXPECT_TRUE(pa.params.embed_w.isApprox(pb.params.embed_w, 0.0F));
-  EXPECT_TRUE(pa.params.dec_v.isApprox(pb.params.dec_v, 0.0F));
-  EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.csv"));
-  EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.svg"));
+    resumed.run(stop, {});
+    const auto pa = policy::loadPolicy(a.path() / "policy.bin");
+    const auto pb = policy::loadPolicy(b.path() / "policy.bin");
+    EXPECT_TRUE(pa.params.embed_w.isApprox(pb.params.embed_w, 0.0F));
+    EXPECT_TRUE(pa.params.dec_v.isApprox(pb.params.dec_v, 0.0F));
+    EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.csv"));
+    EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.svg"));
   }
 }
 
