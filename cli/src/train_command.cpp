@@ -34,6 +34,9 @@ constexpr const char* kTrainHelp =
     "                        the other K - 1 (default 1: the EMA baseline); divides --batch;\n"
     "                        may change when resuming\n"
     "  --clip X              gradient-norm clip, 0 for none (default 5)\n"
+    "  --all-robots-learn    every robot learns from each episode (default: as the paper, a\n"
+    "                        random half of them in teams of more than five); may change\n"
+    "                        when resuming\n"
     "  --threshold X         add a robot when the baseline reaches -X * coverable cells (0.05)\n"
     "  --stage-episodes N    also add a robot after N episodes in a stage (default 20000)\n"
     "  --min-robots N        first curriculum stage (default 3)\n"
@@ -78,7 +81,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
                    "--group", "--clip"},
-                  {"--help", "--no-curriculum", "--mix-sizes", "--no-apf", "--no-hg", "--guide-held"});
+                  {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
     return 0;
@@ -100,6 +103,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.mix_sizes = args.has("--mix-sizes");
   o.group = static_cast<int>(args.integer("--group", 1, 100000, o.group));
   o.clip_norm = args.number("--clip", 0, 1e9, o.clip_norm);
+  o.all_robots_learn = args.has("--all-robots-learn");
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");

@@ -57,11 +57,11 @@ Rng episodeRng(std::uint64_t seed, long long episode) {
 }
 
 // REINFORCE coefficients of one episode: R - b for every robot, except that with more than five
-// robots a random half of them learn from it (section V-B).
-void learnerCoefficients(std::vector<float>& coef, double advantage, Rng& rng) {
+// robots a random half of them learn from it (section V-B) unless `all` robots do.
+void learnerCoefficients(std::vector<float>& coef, double advantage, bool all, Rng& rng) {
   const int team_size = static_cast<int>(coef.size());
   std::fill(coef.begin(), coef.end(), static_cast<float>(advantage));
-  if (team_size <= 5) return;
+  if (all || team_size <= 5) return;
   std::vector<int> order(static_cast<std::size_t>(team_size));
   for (int i = 0; i < team_size; ++i) order[static_cast<std::size_t>(i)] = i;
   rng.shuffle(std::span<int>(order));
@@ -118,7 +118,8 @@ void Trainer::State::saveCheckpoint() const {
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
               // Like the learning rate, gamma and the guidance rule may change when a run resumes;
               // recorded so that a checkpoint says what it was last trained with.
-              {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}, {"group", options.group}};
+              {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}, {"group", options.group},
+              {"all_robots_learn", options.all_robots_learn ? 1 : 0}};
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
     f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);
@@ -258,7 +259,7 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
       for (int k = 0; k < group; ++k) {
         const double reward = results[static_cast<std::size_t>(g * group + k)].reward;
         const double b = group > 1 ? (group_sum - reward) / (group - 1) : baseline;
-        learnerCoefficients(coef, reward - b, rngs[static_cast<std::size_t>(k)]);
+        learnerCoefficients(coef, reward - b, o.all_robots_learn, rngs[static_cast<std::size_t>(k)]);
         runners[static_cast<std::size_t>(w * group + k)].gradient(params, coef, worker_grad);
       }
     }

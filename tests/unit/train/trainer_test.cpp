@@ -69,6 +69,37 @@ TEST(Trainer, RefusesAGroupThatDoesNotDivideTheBatch) {
   }
 }
 
+// Two updates of `options` with and without every robot learning; whether the policies differ.
+bool everyRobotLearningChangesTheRun(TrainOptions options, const std::filesystem::path& a, const std::filesystem::path& b) {
+  options.episodes = 16 * 2;
+  std::vector<policy::LoadedPolicy> policies;
+  for (int all = 0; all < 2; ++all) {
+    options.all_robots_learn = all == 1;
+    options.out_dir = all == 1 ? b : a;
+    Trainer t(options);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+    policies.push_back(policy::loadPolicy(options.out_dir / "policy.bin"));
+  }
+  return !policies[0].params.dec_v.isApprox(policies[1].params.dec_v, 0.0F) ||
+         !policies[0].params.embed_w.isApprox(policies[1].params.embed_w, 0.0F);
+}
+
+// Half of a team of more than five learns from an episode (section V-B) unless every robot does;
+// smaller teams are the same run either way.
+TEST(Trainer, EveryRobotLearningChangesOnlyTeamsOfMoreThanFive) {
+  TempDir a;
+  TempDir b;
+  TrainOptions small = smallRun(a.path());
+  small.group = 4;
+  EXPECT_FALSE(everyRobotLearningChangesTheRun(small, a.path() / "3", b.path() / "3"));
+  TrainOptions large = small;
+  large.min_robots = 7;
+  large.max_robots = 7;
+  large.map_sizes = {8};
+  EXPECT_TRUE(everyRobotLearningChangesTheRun(large, a.path() / "7", b.path() / "7"));
+}
+
 // Checkpoint and resume: the same seed and threads give the same run, interrupted or not.
 TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
   for (const int group : {1, 4}) {

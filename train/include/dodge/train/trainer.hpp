@@ -38,6 +38,9 @@ struct TrainOptions {
   // Kool et al. 2019), so a hard terrain does not read as a bad choice. batch must be a
   // multiple of K; may change when a run resumes.
   int group = 1;
+  // Every robot's decisions learn from each episode. Off, as the paper has it (section V-B): with
+  // more than five robots a random half of them do. May change when a run resumes.
+  bool all_robots_learn = false;
   int min_robots = 3;
   int max_robots = 8;
   bool curriculum = true;     // false: always max_robots robots
