@@ -134,6 +134,12 @@ io::PlanRecord planScenario(const Scenario& s, const plan::Planner& planner, con
   if (const auto* learned = dynamic_cast<const policy::DodgePlanner*>(&planner)) {
     PlanProgress progress(err, learned->blockSize(problem) > 1 ? "blocks" : "cells");
     policy::DodgePlanner::Detail d = learned->planDetail(problem, [&](int uncovered, int total) { progress(uncovered, total); });
+    const auto& h = d.horizon;
+    const std::string unit = d.block > 1 ? " blocks" : " cells";
+    err << "dodge plan: dodge: up to the training horizon of " << h.horizon << " rounds, " << h.claims << " claims ("
+        << h.overlap_claims << " onto" << unit << " another robot held) and " << h.lazy_enclosed + h.lazy_free
+        << " lazy choices (" << h.lazy_enclosed << " with no free candidate, " << h.lazy_free << " with one); "
+        << h.uncovered << " free" << unit << " uncovered after it\n";
     record.partition = std::move(d.partition);
     block = d.block;
   } else if (const auto* darp = dynamic_cast<const plan::DarpPlanner*>(&planner)) {

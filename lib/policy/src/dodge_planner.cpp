@@ -41,8 +41,43 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   EpisodeRunner<float> runner(policy_.config);
   runner.net().setThreads(options_.threads);
   Rng rng(problem.seed);
-  std::function<void(const CoverageEnv&)> after;
-  if (progress) after = [&](const CoverageEnv& e) { progress(e.uncovered(), e.grid().freeCount()); };
+  HorizonReport& h = out.horizon;
+  h.horizon = env.horizon();
+  h.uncovered = env.uncovered();
+  // Who acts next, and whether it may claim a free cell, read before its choice.
+  std::vector<int> candidates;
+  const auto hasFreeCandidate = [&](const CoverageEnv& e, int robot) {
+    e.candidates(robot, candidates);
+    for (const int c : candidates) {
+      if (e.holders(c) == 0) return true;
+    }
+    return false;
+  };
+  int robot = env.currentRobot();
+  bool had_free = hasFreeCandidate(env, robot);
+  std::size_t held = env.chosen(robot).size();
+  int overlap = env.overlap();
+  int round = env.round();
+  std::function<void(const CoverageEnv&)> after = [&](const CoverageEnv& e) {
+    if (round <= h.horizon) {
+      const std::size_t now_held = e.chosen(robot).size();
+      if (now_held == held) {
+        ++(had_free ? h.lazy_free : h.lazy_enclosed);
+      } else {
+        ++h.claims;
+        if (e.overlap() > overlap) ++h.overlap_claims;
+      }
+      if (e.round() > h.horizon || e.done()) h.uncovered = e.uncovered();
+    }
+    overlap = e.overlap();
+    if (!e.done() && e.round() <= h.horizon) {
+      robot = e.currentRobot();
+      held = e.chosen(robot).size();
+      had_free = hasFreeCandidate(e, robot);
+    }
+    round = e.round();
+    if (progress) progress(e.uncovered(), e.grid().freeCount());
+  };
   runner.play(policy_.params, env, options_.sample ? Decoding::kSample : Decoding::kGreedy, &rng, false, after);
   out.coarse = env.partition();
   if (out.block == 1) {

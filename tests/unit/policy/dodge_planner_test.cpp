@@ -126,6 +126,27 @@ TEST(DodgePlanner, BlockOneIsTheCellLevelPlanner) {
   std::filesystem::remove(path);
 }
 
+// The report up to the training horizon accounts for every turn of its N rounds, and the cells
+// left uncovered after them are those its claims did not reach.
+TEST(DodgePlanner, ReportsTheEpisodeUpToTheTrainingHorizon) {
+  const auto path = untrainedPolicy();
+  DodgeOptions o{path, false};
+  o.block = 1;
+  const DodgePlanner planner(o);
+  int lazy = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const map::Terrain t = map::generateTerrain({10, 10, seed, 4});
+    const DodgePlanner::HorizonReport h = planner.planDetail({&t.grid, t.starts, seed}).horizon;
+    const int m = static_cast<int>(t.starts.size());
+    EXPECT_EQ(h.horizon, (t.grid.freeCount() - m + m - 1) / m) << "seed " << seed;
+    EXPECT_EQ(h.claims + h.lazy_enclosed + h.lazy_free, h.horizon * m) << "seed " << seed;
+    EXPECT_EQ(h.uncovered, t.grid.freeCount() - m - (h.claims - h.overlap_claims)) << "seed " << seed;
+    lazy += h.lazy_enclosed + h.lazy_free;
+  }
+  EXPECT_GT(lazy, 0);  // untrained weights choose lazy often: the counts are exercised
+  std::filesystem::remove(path);
+}
+
 // On blocks the plan still covers everything with connected subareas holding their starts, also
 // where two robots start in one block; the policy's episode ran on the coarse grid.
 TEST(DodgePlanner, BlocksCoverEverythingWithConnectedSubareas) {

@@ -48,12 +48,24 @@ class DodgePlanner final : public plan::Planner {
   // options.post_pass says.
   plan::Partition plan(const plan::Problem& problem) const override;
 
+  // The policy's episode up to its training horizon N (environment.hpp): what training scores.
+  // A choice before N that claims nothing is lazy, with or without a candidate nobody holds
+  // ("enclosed": every cell next to the subarea is held or blocked). On the grid it plans on.
+  struct HorizonReport {
+    int horizon = 0;               // N, in rounds
+    int uncovered = 0;             // free cells nobody held after round N (0 if covered before)
+    int lazy_enclosed = 0;         // lazy choices before N with no free candidate
+    int lazy_free = 0;             // lazy choices before N with one
+    int overlap_claims = 0;        // claims before N onto cells another robot held
+    int claims = 0;                // claims before N
+  };
   // What plan() does, with what the policy chose before the post-passes.
   struct Detail {
     int block = 1;                 // the block size used (chooseBlockSize)
     plan::Partition coarse;        // the policy's subareas on the coarse grid (cells when block is 1)
     plan::Partition chosen;        // projected onto cells (plan/blocks.hpp), before the post-passes
     int handed_over = 0;           // cells the projection gave to a neighbour
+    HorizonReport horizon;
     plan::PostPassResult post;     // what the post-passes did
     plan::Partition partition;     // the result, as plan() returns it
   };
