@@ -44,7 +44,7 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   HorizonReport& h = out.horizon;
   h.horizon = env.horizon();
   h.uncovered = env.uncovered();
-  // Who acts next, and whether it may claim a free cell, read before its choice.
+  // A lazy choice changes no cell, so whether its robot had a free candidate can be read after it.
   std::vector<int> candidates;
   const auto hasFreeCandidate = [&](const CoverageEnv& e, int robot) {
     e.candidates(robot, candidates);
@@ -53,16 +53,14 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
     }
     return false;
   };
-  int robot = env.currentRobot();
-  bool had_free = hasFreeCandidate(env, robot);
+  int robot = env.currentRobot();  // who acts next, and what it holds before its choice
   std::size_t held = env.chosen(robot).size();
   int overlap = env.overlap();
   int round = env.round();
   std::function<void(const CoverageEnv&)> after = [&](const CoverageEnv& e) {
     if (round <= h.horizon) {
-      const std::size_t now_held = e.chosen(robot).size();
-      if (now_held == held) {
-        ++(had_free ? h.lazy_free : h.lazy_enclosed);
+      if (e.chosen(robot).size() == held) {
+        ++(hasFreeCandidate(e, robot) ? h.lazy_free : h.lazy_enclosed);
       } else {
         ++h.claims;
         if (e.overlap() > overlap) ++h.overlap_claims;
@@ -70,10 +68,9 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
       if (e.round() > h.horizon || e.done()) h.uncovered = e.uncovered();
     }
     overlap = e.overlap();
-    if (!e.done() && e.round() <= h.horizon) {
+    if (!e.done()) {
       robot = e.currentRobot();
       held = e.chosen(robot).size();
-      had_free = hasFreeCandidate(e, robot);
     }
     round = e.round();
     if (progress) progress(e.uncovered(), e.grid().freeCount());
