@@ -37,6 +37,11 @@ constexpr const char* kTrainHelp =
     "  --all-robots-learn    every robot learns from each episode (default: as the paper, a\n"
     "                        random half of them in teams of more than five); may change\n"
     "                        when resuming\n"
+    "  --reward R            what an episode scores: horizon (default, the paper's eq. 4:\n"
+    "                        cells uncovered and held twice after N rounds) or largest (it\n"
+    "                        goes on to full coverage as a deployment does and scores the\n"
+    "                        largest subarea's excess over coverable / m, and cells held\n"
+    "                        twice); may change when resuming\n"
     "  --threshold X         add a robot when the baseline reaches -X * coverable cells (0.05)\n"
     "  --stage-episodes N    also add a robot after N episodes in a stage (default 20000)\n"
     "  --min-robots N        first curriculum stage (default 3)\n"
@@ -80,7 +85,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
-                   "--group", "--clip"},
+                   "--group", "--clip", "--reward"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -105,6 +110,15 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.clip_norm = args.number("--clip", 0, 1e9, o.clip_norm);
   o.all_robots_learn = args.has("--all-robots-learn");
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
+  if (const auto r = args.value("--reward")) {
+    if (*r == "horizon") {
+      o.reward = train::Reward::kHorizon;
+    } else if (*r == "largest") {
+      o.reward = train::Reward::kLargest;
+    } else {
+      throw UsageError("dodge train: --reward: expected horizon or largest, found '" + *r + "'");
+    }
+  }
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");
   o.policy.gamma = args.number("--gamma", 0, 1, o.policy.gamma);

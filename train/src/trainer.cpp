@@ -68,7 +68,33 @@ void learnerCoefficients(std::vector<float>& coef, double advantage, bool all, R
   for (int i = team_size / 2; i < team_size; ++i) coef[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = 0.0F;
 }
 
+// Plays one episode of `runner` on `env` and scores it by `reward`. uncovered_at_horizon: the
+// cells uncovered after round N (so the curve's column means the same under either reward).
+double playEpisode(policy::EpisodeRunner<float>& runner, const PolicyParams<float>& params, policy::CoverageEnv& env,
+                   Reward reward, policy::Decoding decoding, Rng* rng, bool record, int& uncovered_at_horizon) {
+  if (reward == Reward::kHorizon) {
+    runner.play(params, env, decoding, rng, record);
+    uncovered_at_horizon = env.uncovered();
+    return env.reward();
+  }
+  uncovered_at_horizon = env.round() > env.horizon() ? env.uncovered() : -1;
+  runner.play(params, env, decoding, rng, record, [&](const policy::CoverageEnv& e) {
+    if (uncovered_at_horizon < 0 && e.round() > e.horizon()) uncovered_at_horizon = e.uncovered();
+  });
+  if (uncovered_at_horizon < 0) uncovered_at_horizon = 0;  // covered before round N ended
+  return largestSubareaReward(env);
+}
+
+policy::EnvConfig episodeConfig(const TrainOptions& o) { return o.policy.envConfig(o.reward == Reward::kHorizon); }
+
 }  // namespace
+
+double largestSubareaReward(const policy::CoverageEnv& env) {
+  std::size_t largest = 0;
+  for (int k = 0; k < env.robots(); ++k) largest = std::max(largest, env.chosen(k).size());
+  const double ideal = static_cast<double>(env.grid().freeCount()) / env.robots();
+  return -(static_cast<double>(largest) - ideal) - env.overlap();
+}
 
 struct Trainer::State {
   TrainOptions options;
@@ -119,7 +145,8 @@ void Trainer::State::saveCheckpoint() const {
               // Like the learning rate, gamma and the guidance rule may change when a run resumes;
               // recorded so that a checkpoint says what it was last trained with.
               {"gamma_bits", bits(c.gamma)}, {"guide_held", c.guide_held ? 1 : 0}, {"group", options.group},
-              {"all_robots_learn", options.all_robots_learn ? 1 : 0}};
+              {"all_robots_learn", options.all_robots_learn ? 1 : 0},
+              {"reward", options.reward == Reward::kLargest ? 1 : 0}};
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
     f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);
@@ -244,11 +271,10 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
       double group_sum = 0;
       for (int k = 0; k < group; ++k) {
         auto& runner = runners[static_cast<std::size_t>(w * group + k)];
-        policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, o.policy.envConfig(true));
-        runner.play(params, env, policy::Decoding::kSample, &rngs[static_cast<std::size_t>(k)], learn);
+        policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, episodeConfig(o));
         EpisodeResult& r = results[static_cast<std::size_t>(g * group + k)];
-        r.reward = env.reward();
-        r.uncovered = env.uncovered();
+        r.reward = playEpisode(runner, params, env, o.reward, policy::Decoding::kSample, &rngs[static_cast<std::size_t>(k)],
+                               learn, r.uncovered);
         r.overlap = env.overlap();
         r.lazy = runner.lazyDecisions();
         r.decisions = runner.decisions();
@@ -383,9 +409,9 @@ double Trainer::evaluate(int count, std::uint64_t seed, int robots, int size) co
   for (int k = 0; k < count; ++k) {
     Rng rng = episodeRng(seed, k);
     Scenario sc = drawScenario(rng, {size}, robots, s.options.policy.max_robots);
-    policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, s.options.policy.envConfig(true));
-    runner.play(s.params, env, policy::Decoding::kGreedy, nullptr, false);
-    total += env.reward();
+    policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, episodeConfig(s.options));
+    int uncovered = 0;
+    total += playEpisode(runner, s.params, env, s.options.reward, policy::Decoding::kGreedy, nullptr, false, uncovered);
   }
   return total / count;
 }

@@ -55,6 +55,35 @@ TEST(Trainer, GroupsOfEpisodesPerTerrainRaiseTheReward) {
   expectAShortRunLearns(o, "groups of 4");
 }
 
+// The largest-subarea reward plays on to full coverage and learns as well.
+TEST(Trainer, TheLargestSubareaRewardRaisesItself) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.group = 4;
+  o.reward = Reward::kLargest;
+  expectAShortRunLearns(o, "largest subarea, groups of 4");
+}
+
+// Scored by hand: robots at both ends of a 1x6 corridor, one takes four cells and the other two.
+TEST(Trainer, TheLargestSubareaRewardIsTheExcessOverTheIdealSize) {
+  const map::CellGrid grid(1, 6, std::vector<std::uint8_t>(6, 0));
+  policy::EnvConfig config;
+  policy::CoverageEnv env(grid, {0, 5}, {0, 1}, config);
+  env.claim(0, 1);
+  env.claim(0, 2);
+  EXPECT_DOUBLE_EQ(largestSubareaReward(env), 0.0);
+  env.claim(0, 3);
+  EXPECT_DOUBLE_EQ(largestSubareaReward(env), -1.0);
+  env.claim(1, 4);
+  EXPECT_TRUE(env.fullCoverage());
+  EXPECT_DOUBLE_EQ(largestSubareaReward(env), -1.0);
+  // A cell held twice costs one more.
+  policy::CoverageEnv twice(grid, {0, 5}, {0, 1}, config);
+  for (const map::CellId c : {1, 2, 3, 4}) twice.claim(0, c);
+  twice.claim(1, 4);
+  EXPECT_DOUBLE_EQ(largestSubareaReward(twice), -(5.0 - 3.0) - 1.0);
+}
+
 TEST(Trainer, RefusesAGroupThatDoesNotDivideTheBatch) {
   TempDir dir;
   TrainOptions o = smallRun(dir.path());

@@ -24,6 +24,20 @@
 
 namespace dodge::train {
 
+// What an episode scores.
+enum class Reward {
+  // R_m of eq. (4): minus the cells uncovered and held twice after the training horizon N (the
+  // paper).
+  kHorizon,
+  // The episode goes on to full coverage under the deployment's rules (forced expansion after
+  // a round of lazy choices) and scores what the deployment's ratio measures: minus the excess
+  // of the largest subarea over coverable / m, minus the cells held twice.
+  kLargest,
+};
+
+// The kLargest score of an episode played to its end.
+double largestSubareaReward(const policy::CoverageEnv& env);
+
 struct TrainOptions {
   policy::PolicyConfig policy;
   std::uint64_t seed = 1;
@@ -41,6 +55,8 @@ struct TrainOptions {
   // Every robot's decisions learn from each episode. Off, as the paper has it (section V-B): with
   // more than five robots a random half of them do. May change when a run resumes.
   bool all_robots_learn = false;
+  // May change when a run resumes (recorded in the checkpoint).
+  Reward reward = Reward::kHorizon;
   int min_robots = 3;
   int max_robots = 8;
   bool curriculum = true;     // false: always max_robots robots
@@ -93,8 +109,8 @@ class Trainer {
   long long episodes() const;
   int robots() const;
 
-  // Mean greedy team reward of the current policy on `count` fixed evaluation scenarios
-  // (seeded by `seed`, `robots` robots, square maps of `size` cells).
+  // Mean greedy reward (options().reward) of the current policy on `count` fixed evaluation
+  // scenarios (seeded by `seed`, `robots` robots, square maps of `size` cells).
   double evaluate(int count, std::uint64_t seed, int robots, int size) const;
 
   ~Trainer();
