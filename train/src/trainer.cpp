@@ -77,11 +77,14 @@ double playEpisode(policy::EpisodeRunner<float>& runner, const PolicyParams<floa
     uncovered_at_horizon = env.uncovered();
     return env.reward();
   }
-  uncovered_at_horizon = env.round() > env.horizon() ? env.uncovered() : -1;
+  // An episode covered before round N ends (horizon 0 included) leaves nothing at N.
+  uncovered_at_horizon = 0;
+  bool past = false;
   runner.play(params, env, decoding, rng, record, [&](const policy::CoverageEnv& e) {
-    if (uncovered_at_horizon < 0 && e.round() > e.horizon()) uncovered_at_horizon = e.uncovered();
+    if (past || e.round() <= e.horizon()) return;
+    past = true;
+    uncovered_at_horizon = e.uncovered();
   });
-  if (uncovered_at_horizon < 0) uncovered_at_horizon = 0;  // covered before round N ended
   return largestSubareaReward(env);
 }
 
