@@ -12,6 +12,7 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
     : options_(std::move(options)), policy_(loadPolicy(options_.policy.empty() ? defaultPolicyPath() : options_.policy)) {
   if (options_.threads < 1) throw UsageError("threads: expected at least 1, found " + std::to_string(options_.threads));
   if (options_.gamma) policy_.config.gamma = *options_.gamma;
+  if (options_.lookahead) policy_.config.lookahead = *options_.lookahead;
   if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
 }
 
@@ -115,6 +116,12 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        {"keep cells the policy claimed twice in every holder", "(default: each is kept in one subarea where the others stay",
         "connected without it)"}},
       {"gamma", Kind::kText, "G", {"gamma of heuristic guidance, eq. (10), in [0, 1]", "(default: the policy file's)"}},
+      {"lookahead",
+       Kind::kInteger,
+       "F",
+       {"f of heuristic guidance, eq. (10): potential nodes within F", "steps (default: the policy file's)"},
+       0,
+       10},
       {"guide-held",
        Kind::kText,
        "yes|no",
@@ -142,6 +149,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
       if (!v || *v < 0.0 || *v > 1.0) throw UsageError("gamma: expected a number in [0, 1], found '" + *g + "'");
       o.gamma = *v;
     }
+    if (const auto f = values.integer("lookahead")) o.lookahead = static_cast<int>(*f);
     if (const auto b = values.text("block")) o.block = parseBlockSize(*b, "block");
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");

@@ -147,6 +147,34 @@ TEST(DodgePlanner, ReportsTheEpisodeUpToTheTrainingHorizon) {
   std::filesystem::remove(path);
 }
 
+// gamma and f given at deployment replace the policy file's, and f reaches the episode: with f = 0
+// no candidate has potential nodes, so each keeps its own score and the plans differ.
+TEST(DodgePlanner, DeploymentSettingsReplaceThePolicyFiles) {
+  const auto path = untrainedPolicy();
+  DodgeOptions o{path, false, {false, false}};
+  o.block = 1;
+  const DodgePlanner as_saved(o);
+  EXPECT_EQ(as_saved.policy().config.lookahead, 2);
+  o.gamma = 0.5;
+  o.lookahead = 0;
+  const DodgePlanner unguided(o);
+  EXPECT_DOUBLE_EQ(unguided.policy().config.gamma, 0.5);
+  EXPECT_EQ(unguided.policy().config.lookahead, 0);
+  o.lookahead = 6;
+  const DodgePlanner far(o);
+  EXPECT_EQ(far.policy().config.lookahead, 6);
+  int differ = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const map::Terrain t = map::generateTerrain({10, 10, seed, 4});
+    const Problem problem{&t.grid, t.starts, seed};
+    const Partition a = unguided.plan(problem);
+    const Partition b = far.plan(problem);
+    for (std::size_t k = 0; k < a.subareas.size(); ++k) differ += a.subareas[k].cells != b.subareas[k].cells ? 1 : 0;
+  }
+  EXPECT_GT(differ, 0);
+  std::filesystem::remove(path);
+}
+
 // On blocks the plan still covers everything with connected subareas holding their starts, also
 // where two robots start in one block; the policy's episode ran on the coarse grid.
 TEST(DodgePlanner, BlocksCoverEverythingWithConnectedSubareas) {

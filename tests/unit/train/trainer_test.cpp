@@ -8,6 +8,7 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/policy/policy_file.hpp"
+#include "dodge/policy/tensor_file.hpp"
 #include "temp_dir.hpp"
 
 namespace dodge::train {
@@ -162,6 +163,34 @@ TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
     EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.csv"));
     EXPECT_TRUE(std::filesystem::exists(a.path() / "curve.svg"));
   }
+}
+
+// f of eq. (10) may change when a run resumes: a resume that plays no episode keeps the weights
+// and writes them with the new f, in the policy and in the checkpoint.
+TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
+  TempDir a;
+  TrainOptions o = smallRun(a.path());
+  o.episodes = 16 * 2;
+  {
+    Trainer t(o);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+  }
+  const auto before = policy::loadPolicy(a.path() / "policy.bin");
+  EXPECT_EQ(before.config.lookahead, 2);
+  o.policy.lookahead = 5;
+  {
+    Trainer t(o);
+    EXPECT_EQ(t.episodes(), 32);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+    EXPECT_EQ(t.episodes(), 32);
+  }
+  const auto after = policy::loadPolicy(a.path() / "policy.bin");
+  EXPECT_EQ(after.config.lookahead, 5);
+  EXPECT_TRUE(after.params.embed_w.isApprox(before.params.embed_w, 0.0F));
+  EXPECT_TRUE(after.params.dec_v.isApprox(before.params.dec_v, 0.0F));
+  EXPECT_EQ(policy::readTensorFile(a.path() / "checkpoint.bin").fields.at("lookahead"), 5);
 }
 
 // Mixed team sizes: batches draw sizes from the first stage up to the current one, the same on

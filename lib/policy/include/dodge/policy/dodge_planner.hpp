@@ -27,8 +27,10 @@ struct DodgeOptions {
   plan::PostPass post_pass = {}; // trim and balance after the last round
   int threads = 1;               // for each decision (PolicyNet::setThreads); same plan for any count
   // Deployment-time changes to what the policy file says, for experiments (the weights were
-  // trained with the file's values): gamma of eq. (10), and whether held candidates are guided.
+  // trained with the file's values): gamma and f of eq. (10), and whether held candidates are
+  // guided.
   std::optional<double> gamma = std::nullopt;
+  std::optional<int> lookahead = std::nullopt;
   std::optional<bool> guide_held = std::nullopt;
   // Block size of the coarse grid the policy plans on (plan/blocks.hpp): 0 picks it from the map
   // (autoBlockSize), 1 is the cell-level planner.
@@ -85,7 +87,7 @@ class DodgePlanner final : public plan::Planner {
 int parseBlockSize(const std::string& text, const std::string& field);
 
 // Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance,
-// gamma G, guide-held yes|no, block auto|N.
+// gamma G, lookahead F, guide-held yes|no, block auto|N.
 void registerDodgePlanner(plan::PlannerRegistry& registry);
 
 }  // namespace dodge::policy
