@@ -15,7 +15,10 @@ int FirstCandidateChooser::choose(const policy::CoverageEnv& env, int robot) {
 namespace {
 
 policy::PolicyConfig withPlanning(policy::PolicyConfig config, const config::PlanningOptions& planning) {
-  if (planning.lookahead) config.lookahead = *planning.lookahead;
+  if (planning.lookahead) {
+    config.lookahead = *planning.lookahead;
+    config.lookahead_side = 0;  // the mission's f is a fixed one
+  }
   if (planning.gamma) config.gamma = *planning.gamma;
   return config;
 }

@@ -56,6 +56,8 @@ constexpr const char* kTrainHelp =
     "  --gamma X             gamma of heuristic guidance, eq. (10) (default 0.2)\n"
     "  --lookahead F         f of heuristic guidance, eq. (10): potential nodes within F\n"
     "                        steps (default 2, as the paper); may change when resuming\n"
+    "  --lookahead-side S    f from each map instead: its longer side / S, rounded (default\n"
+    "                        0: the fixed f); may change when resuming\n"
     "  --guide-held          heuristic guidance also on candidates another robot holds (as the\n"
     "                        paper and policy format 1; default: those keep their own score)\n"
     "  --export FILE         also copy the final policy to FILE\n"
@@ -87,7 +89,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
-                   "--lookahead", "--group", "--clip", "--reward"},
+                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -124,7 +126,8 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");
   o.policy.gamma = args.number("--gamma", 0, 1, o.policy.gamma);
-  o.policy.lookahead = static_cast<int>(args.integer("--lookahead", 0, 10, o.policy.lookahead));
+  o.policy.lookahead = static_cast<int>(args.integer("--lookahead", 0, 64, o.policy.lookahead));
+  o.policy.lookahead_side = static_cast<int>(args.integer("--lookahead-side", 0, 4096, 0));
   o.policy.guide_held = args.has("--guide-held");
 
   train::Trainer trainer(o);

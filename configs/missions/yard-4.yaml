@@ -31,8 +31,10 @@ policy: ../policy/dodge.policy
 
 # Every key below is optional; the values shown are the defaults.
 planning:
-  lookahead: 2        # f of heuristic guidance, eq. (10): an integer in 0..10
-  gamma: 0.2          # gamma of eq. (10): a number in [0, 1] (both absent: the policy file's)
+  # lookahead: 5      # a fixed f of heuristic guidance, eq. (10): an integer in 0..10; absent:
+                      # the policy file's (the shipped one takes f from the map: its longer
+                      # side / 4, on the grid it plans on)
+  gamma: 0.2          # gamma of eq. (10): a number in [0, 1] (absent: the policy file's)
   greedy: true        # true: greedy decoding; false: sample actions, seeded by `seed`
   seed: 1             # a non-negative integer
   keep_overlap: false # false: a cell claimed twice is kept in one subarea where the others

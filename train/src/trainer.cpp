@@ -147,7 +147,8 @@ void Trainer::State::saveCheckpoint() const {
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
               // Like the learning rate, gamma, f and the guidance rule may change when a run
               // resumes; recorded so that a checkpoint says what it was last trained with.
-              {"gamma_bits", bits(c.gamma)}, {"lookahead", c.lookahead}, {"guide_held", c.guide_held ? 1 : 0},
+              {"gamma_bits", bits(c.gamma)}, {"lookahead", c.lookahead},
+              {"lookahead_side", c.lookahead_side}, {"guide_held", c.guide_held ? 1 : 0},
               {"group", options.group},
               {"all_robots_learn", options.all_robots_learn ? 1 : 0},
               {"reward", options.reward == Reward::kLargest ? 1 : 0}};

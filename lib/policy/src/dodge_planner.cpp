@@ -12,7 +12,11 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
     : options_(std::move(options)), policy_(loadPolicy(options_.policy.empty() ? defaultPolicyPath() : options_.policy)) {
   if (options_.threads < 1) throw UsageError("threads: expected at least 1, found " + std::to_string(options_.threads));
   if (options_.gamma) policy_.config.gamma = *options_.gamma;
-  if (options_.lookahead) policy_.config.lookahead = *options_.lookahead;
+  if (options_.lookahead_side) policy_.config.lookahead_side = *options_.lookahead_side;
+  if (options_.lookahead) {
+    policy_.config.lookahead = *options_.lookahead;
+    policy_.config.lookahead_side = 0;
+  }
   if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
 }
 
@@ -121,7 +125,13 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        "F",
        {"f of heuristic guidance, eq. (10): potential nodes within F", "steps (default: the policy file's)"},
        0,
-       10},
+       64},
+      {"lookahead-side",
+       Kind::kInteger,
+       "S",
+       {"f from the map instead: the planning grid's longer side / S,", "rounded; 0: the fixed f (default: the policy file's)"},
+       0,
+       4096},
       {"guide-held",
        Kind::kText,
        "yes|no",
@@ -150,6 +160,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
       o.gamma = *v;
     }
     if (const auto f = values.integer("lookahead")) o.lookahead = static_cast<int>(*f);
+    if (const auto s = values.integer("lookahead-side")) o.lookahead_side = static_cast<int>(*s);
     if (const auto b = values.text("block")) o.block = parseBlockSize(*b, "block");
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");

@@ -9,9 +9,16 @@
 
 namespace dodge::policy {
 
+int lookaheadFor(const EnvConfig& c, int rows, int cols) {
+  if (c.lookahead_side <= 0) return c.lookahead;
+  return std::max(1, (std::max(rows, cols) + c.lookahead_side / 2) / c.lookahead_side);
+}
+
 CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> starts, std::vector<int> ids,
                          EnvConfig config)
     : grid_(&grid), graph_(grid), config_(config), starts_(std::move(starts)), ids_(std::move(ids)) {
+  config_.lookahead = lookaheadFor(config_, grid.rows(), grid.cols());
+  config_.lookahead_side = 0;
   if (config_.shared_starts) {
     std::vector<map::CellId> distinct = starts_;
     std::sort(distinct.begin(), distinct.end());

@@ -133,6 +133,7 @@ TensorFile encodePolicy(const PolicyConfig& config, const PolicyParams<float>& p
                  {"use_hg", config.use_hg ? 1 : 0},
                  {"gamma_bits", doubleBits(config.gamma)},
                  {"lookahead", config.lookahead},
+                 {"lookahead_side", config.lookahead_side},
                  {"format", kPolicyFormat},
                  {"guide_held", config.guide_held ? 1 : 0}};
   file.tensors = paramsToTensors(params, "");
@@ -166,6 +167,7 @@ LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
   // Format 1 files carry no format field: they guided every candidate.
   const int format = file.fields.contains("format") ? intField(file, "format", source, 1, kPolicyFormat) : 1;
   c.guide_held = format >= 2 ? intField(file, "guide_held", source, 0, 1) == 1 : true;
+  c.lookahead_side = format >= 3 ? intField(file, "lookahead_side", source, 0, 4096) : 0;
   out.params.resize(c);
   tensorsToParams(file, "", source, out.params);
   std::size_t expected = 0;

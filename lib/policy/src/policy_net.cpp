@@ -13,6 +13,7 @@ EnvConfig PolicyConfig::envConfig(bool training_horizon) const {
   c.max_robots = max_robots;
   c.use_apf = use_apf;
   c.lookahead = lookahead;
+  c.lookahead_side = lookahead_side;
   c.training_horizon = training_horizon;
   return c;
 }

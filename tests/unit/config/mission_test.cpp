@@ -77,8 +77,8 @@ TEST(MissionTest, YardExampleLoads) {
     EXPECT_EQ(mission.robots[k].cell, expected[k].cell) << "robot " << expected[k].id;
   }
   EXPECT_EQ(mission.policy, file.parent_path() / "../policy/dodge.policy");
-  // The example spells out every default.
-  EXPECT_EQ(mission.planning.lookahead, 2);
+  // The example spells out every default; f is left to the policy file (its own line is a comment).
+  EXPECT_FALSE(mission.planning.lookahead);
   EXPECT_EQ(mission.planning.gamma, 0.2);
   EXPECT_TRUE(mission.planning.greedy);
   EXPECT_EQ(mission.planning.seed, 1U);

@@ -163,6 +163,12 @@ TEST(DodgePlanner, DeploymentSettingsReplaceThePolicyFiles) {
   o.lookahead = 6;
   const DodgePlanner far(o);
   EXPECT_EQ(far.policy().config.lookahead, 6);
+  // f from the map: on 10x10, 10 / 2 = 5; a fixed f given as well wins.
+  o.lookahead.reset();
+  o.lookahead_side = 2;
+  EXPECT_EQ(DodgePlanner(o).policy().config.lookahead_side, 2);
+  o.lookahead = 4;
+  EXPECT_EQ(DodgePlanner(o).policy().config.lookahead_side, 0);
   int differ = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const map::Terrain t = map::generateTerrain({10, 10, seed, 4});

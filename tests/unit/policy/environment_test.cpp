@@ -173,6 +173,26 @@ TEST(CoverageEnv, PotentialNodesReachWithinLookaheadOutsideTheSubarea) {
   EXPECT_EQ(p, (std::vector<int>{8, 9}));
 }
 
+// With lookahead_side, f is the grid's longer side over it, rounded, at least 1; without, the
+// fixed lookahead.
+TEST(CoverageEnv, TheLookaheadFollowsTheGridsSizeWhenAsked) {
+  EnvConfig c;
+  c.lookahead = 3;
+  EXPECT_EQ(lookaheadFor(c, 20, 40), 3);
+  c.lookahead_side = 4;
+  EXPECT_EQ(lookaheadFor(c, 20, 20), 5);
+  EXPECT_EQ(lookaheadFor(c, 40, 12), 10);
+  EXPECT_EQ(lookaheadFor(c, 49, 49), 12);  // 12.25
+  EXPECT_EQ(lookaheadFor(c, 10, 10), 3);   // 2.5 rounds up
+  EXPECT_EQ(lookaheadFor(c, 1, 1), 1);
+  const map::CellGrid grid(1, 12, std::vector<std::uint8_t>(12, 0));
+  const CoverageEnv env(grid, {0}, {0}, c);
+  EXPECT_EQ(env.lookahead(), 3);
+  std::vector<int> p;
+  env.potentialNodes(0, 1, p);  // cells 2, 3, 4: three steps along the row
+  EXPECT_EQ(p, (std::vector<int>{2, 3, 4}));
+}
+
 TEST(CoverageEnv, RejectsIdsOutsideCapacity) {
   const Small s;
   EXPECT_THROW(CoverageEnv(s.grid, {0, 11}, {0, 20}, EnvConfig{}), PlanningError);

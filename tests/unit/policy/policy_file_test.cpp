@@ -52,7 +52,8 @@ TEST(PolicyFile, RoundTripKeepsConfigParametersAndBehaviour) {
   EXPECT_EQ(back.params.dec_v, p.dec_v);
 }
 
-// A format 1 file (no format field) guided every candidate; format 2 says which rule it has.
+// A format 1 file (no format field) guided every candidate; format 2 says which rule it has;
+// format 3 whether f follows the grid's size (before it, f was fixed).
 TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   PolicyConfig c = smallConfig();
   c.guide_held = true;
@@ -61,11 +62,24 @@ TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
   f.fields.erase("format");
   f.fields.erase("guide_held");
+  f.fields.erase("lookahead_side");
   EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
-  f.fields["format"] = 3;
-  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 2, found 3");
+  f.fields["format"] = 4;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 3, found 4");
   f.fields["format"] = 2;
   EXPECT_EQ(decodeError(f), "p.policy: field 'guide_held': expected it in the policy header, found nothing");
+  f.fields["guide_held"] = 1;
+  EXPECT_EQ(decodePolicy(f, "p.policy").config.lookahead_side, 0);
+  f.fields["format"] = 3;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'lookahead_side': expected it in the policy header, found nothing");
+}
+
+TEST(PolicyFile, KeepsTheLookaheadFromTheGridsSize) {
+  PolicyConfig c = smallConfig();
+  c.lookahead_side = 4;
+  const LoadedPolicy back = decodePolicy(encodePolicy(c, randomParams(c)), "p.policy");
+  EXPECT_EQ(back.config.lookahead_side, 4);
+  EXPECT_EQ(back.config.lookahead, 2);
 }
 
 TEST(PolicyFile, RefusesATensorOfAnotherShape) {
@@ -148,13 +162,14 @@ TEST(PolicyFile, TheFormatOnePolicyLoadsAndDecidesAsRecorded) {
   EXPECT_EQ(chosen.value(), 0x57C7AE0A295CC0C6ULL);
 }
 
-// The shipped policy is format 2: guidance only on candidates nobody holds, gamma and f of the
-// paper; it covers a small terrain without a cell held twice, as chosen.
-TEST(PolicyFile, TheShippedPolicyIsFormatTwoAndPlansWithoutOverlap) {
+// The shipped policy is format 3: guidance only on candidates nobody holds, the paper's gamma, f
+// a quarter of the map's longer side; it covers a small terrain without a cell held twice, as
+// chosen.
+TEST(PolicyFile, TheShippedPolicyIsFormatThreeAndPlansWithoutOverlap) {
   const LoadedPolicy p = loadPolicy(std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy");
   EXPECT_FALSE(p.config.guide_held);
   EXPECT_DOUBLE_EQ(p.config.gamma, 0.2);
-  EXPECT_EQ(p.config.lookahead, 2);
+  EXPECT_EQ(p.config.lookahead_side, 4);
   const map::Terrain t = map::generateTerrain({12, 12, 4, 4});
   CoverageEnv env(t.grid, t.starts, {0, 1, 2, 3}, p.config.envConfig(false));
   EpisodeRunner<float> runner(p.config);

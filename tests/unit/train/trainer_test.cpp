@@ -179,6 +179,7 @@ TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
   const auto before = policy::loadPolicy(a.path() / "policy.bin");
   EXPECT_EQ(before.config.lookahead, 2);
   o.policy.lookahead = 5;
+  o.policy.lookahead_side = 3;
   {
     Trainer t(o);
     EXPECT_EQ(t.episodes(), 32);
@@ -188,9 +189,12 @@ TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
   }
   const auto after = policy::loadPolicy(a.path() / "policy.bin");
   EXPECT_EQ(after.config.lookahead, 5);
+  EXPECT_EQ(after.config.lookahead_side, 3);
   EXPECT_TRUE(after.params.embed_w.isApprox(before.params.embed_w, 0.0F));
   EXPECT_TRUE(after.params.dec_v.isApprox(before.params.dec_v, 0.0F));
-  EXPECT_EQ(policy::readTensorFile(a.path() / "checkpoint.bin").fields.at("lookahead"), 5);
+  const policy::TensorFile checkpoint = policy::readTensorFile(a.path() / "checkpoint.bin");
+  EXPECT_EQ(checkpoint.fields.at("lookahead"), 5);
+  EXPECT_EQ(checkpoint.fields.at("lookahead_side"), 3);
 }
 
 // Mixed team sizes: batches draw sizes from the first stage up to the current one, the same on

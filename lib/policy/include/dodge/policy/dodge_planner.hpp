@@ -30,7 +30,8 @@ struct DodgeOptions {
   // trained with the file's values): gamma and f of eq. (10), and whether held candidates are
   // guided.
   std::optional<double> gamma = std::nullopt;
-  std::optional<int> lookahead = std::nullopt;
+  std::optional<int> lookahead = std::nullopt;       // a fixed f (replaces lookahead_side)
+  std::optional<int> lookahead_side = std::nullopt;  // f from the grid's size (EnvConfig)
   std::optional<bool> guide_held = std::nullopt;
   // Block size of the coarse grid the policy plans on (plan/blocks.hpp): 0 picks it from the map
   // (autoBlockSize), 1 is the cell-level planner.
@@ -87,7 +88,7 @@ class DodgePlanner final : public plan::Planner {
 int parseBlockSize(const std::string& text, const std::string& field);
 
 // Registers "dodge" with its options: policy FILE, sample, threads T, keep-overlap, no-balance,
-// gamma G, lookahead F, guide-held yes|no, block auto|N.
+// gamma G, lookahead F, lookahead-side S, guide-held yes|no, block auto|N.
 void registerDodgePlanner(plan::PlannerRegistry& registry);
 
 }  // namespace dodge::policy

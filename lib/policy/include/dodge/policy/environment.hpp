@@ -35,6 +35,10 @@ struct EnvConfig {
   int max_robots = 20;          // C_l: occupancy slots, so robot ids must be in [0, C_l)
   bool use_apf = true;          // w feature on (ablation: off gives w = 0)
   int lookahead = 2;            // f of heuristic guidance, eq. (10)
+  // When positive, f is instead the grid's longer side over this many cells, rounded (at least
+  // 1): the node features are positions relative to the map's size, so the scores a' vary over a
+  // fixed share of the map, not a fixed number of cells (README, "Heuristic guidance ...").
+  int lookahead_side = 0;
   // Training stops after the horizon N = ceil((coverable - initial cells) / m) rounds;
   // deployment stops at full coverage.
   bool training_horizon = false;
@@ -47,6 +51,8 @@ struct EnvConfig {
 
 inline constexpr int kPositionFeatures = 3;  // x, y, w
 inline int featureCount(const EnvConfig& c) { return kPositionFeatures + c.max_robots + 1; }
+// f of eq. (10) for a grid of rows x cols under `c`.
+int lookaheadFor(const EnvConfig& c, int rows, int cols);
 
 class CoverageEnv {
  public:
@@ -75,6 +81,8 @@ class CoverageEnv {
   bool done() const { return done_; }
   // N, the training horizon in rounds.
   int horizon() const { return horizon_; }
+  // f of eq. (10) on this grid (EnvConfig::lookahead_side).
+  int lookahead() const { return config_.lookahead; }
 
   // Node features of robot `robot`'s observation, nodes() x featureDim() floats, row-major.
   void features(int robot, std::span<float> out) const;

@@ -37,6 +37,7 @@ struct PolicyConfig {
   bool use_hg = true;    // heuristic guidance (ablation switch)
   double gamma = 0.2;    // eq. (10)
   int lookahead = 2;     // f of eq. (10)
+  int lookahead_side = 0;  // when positive, f from the grid's size instead (EnvConfig)
   // Eq. (10) also for candidates another robot holds. Off (format 2): such a candidate is scored
   // by its own a'. Its potential nodes are the free cells beyond it, so guidance scored a cell
   // whose claim is an overlap by cells it leads to; with the weights trained that way (format 1),
