@@ -36,8 +36,8 @@ struct EnvConfig {
   bool use_apf = true;          // w feature on (ablation: off gives w = 0)
   int lookahead = 2;            // f of heuristic guidance, eq. (10)
   // When positive, f is instead the grid's longer side over this many cells, rounded (at least
-  // 1): the node features are positions relative to the map's size, so the scores a' vary over a
-  // fixed share of the map, not a fixed number of cells (README, "Heuristic guidance ...").
+  // 1): the best f measured grew with the map, 5 at 20x20 and 10 at 40x40 (README, "Heuristic
+  // guidance over a share of the map").
   int lookahead_side = 0;
   // Training stops after the horizon N = ceil((coverable - initial cells) / m) rounds;
   // deployment stops at full coverage.
