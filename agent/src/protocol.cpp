@@ -86,7 +86,9 @@ void Protocol::resetEpoch() {
     if (problem_.ids[k] == my_id_) my_index_ = static_cast<int>(k);
   }
   applied_cells_.clear();
+  applied_robots_.clear();
   digest_after_.clear();
+  turn_at_slot_.clear();
   pending_choices_.clear();
   pending_digests_.clear();
   const long long m = env_->robots();
@@ -125,10 +127,9 @@ void Protocol::startEpoch(EpochProblem problem, const ChooserFactory& make_choos
 
 std::vector<std::pair<int, int>> Protocol::appliedLog() const {
   std::vector<std::pair<int, int>> log;
-  const int m = env_->robots();
   for (std::size_t t = 0; t < applied_cells_.size(); ++t) {
     const int node = applied_cells_[t];
-    log.emplace_back(static_cast<int>(t % static_cast<std::size_t>(m)), node == env_->lazyNode() ? -1 : node);
+    log.emplace_back(applied_robots_[t], node == env_->lazyNode() ? -1 : node);
   }
   return log;
 }
@@ -141,8 +142,12 @@ void Protocol::reject(Rejection reason, const std::string& detail) {
   if (rejected_.count(reason)) log("dropped (" + std::string(toString(reason)) + "): " + detail);
 }
 
-long long Protocol::turnOf(std::uint32_t round, int index) const {
+long long Protocol::slotOf(std::uint32_t round, int index) const {
   return (static_cast<long long>(round) - 1) * env_->robots() + index;
+}
+
+long long Protocol::turnAtSlot(long long slot) const {
+  return slot < static_cast<long long>(turn_at_slot_.size()) ? turn_at_slot_[static_cast<std::size_t>(slot)] : -1;
 }
 
 int Protocol::admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32_t round, std::uint32_t robot_id,
@@ -173,7 +178,7 @@ int Protocol::admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32
     reject(Rejection::unknown_robot, from() + ": not a robot of epoch " + std::to_string(epoch_));
     return -1;
   }
-  if (round == 0 || turnOf(round, index) >= max_turns_) {
+  if (round == 0 || slotOf(round, index) >= max_turns_) {
     reject(Rejection::stale_round, from() + ": round out of 1.." + std::to_string(max_turns_ / env_->robots()));
     return -1;
   }
@@ -226,10 +231,10 @@ void Protocol::onChoice(const NodeChoice& message, Clock::time_point /*now*/) {
     return;
   }
   const int node = message.cell == kCellLazy ? env_->lazyNode() : message.cell;
-  const long long turn = turnOf(message.round, index);
-  const auto applied = static_cast<long long>(applied_cells_.size());
-  const auto pending = pending_choices_.find(turn);
-  const int known = turn < applied ? applied_cells_[static_cast<std::size_t>(turn)]
+  const long long slot = slotOf(message.round, index);
+  const long long applied = turnAtSlot(slot);
+  const auto pending = pending_choices_.find(slot);
+  const int known = applied >= 0 ? applied_cells_[static_cast<std::size_t>(applied)]
                     : pending != pending_choices_.end() ? pending->second
                                                         : -2;
   if (known != -2) {
@@ -249,7 +254,7 @@ void Protocol::onChoice(const NodeChoice& message, Clock::time_point /*now*/) {
     reject(Rejection::stale_round, from() + ": planning ended at round " + std::to_string(env_->round()));
     return;
   }
-  pending_choices_.emplace(turn, node);
+  pending_choices_.emplace(slot, node);
   drain();
 }
 
@@ -260,11 +265,11 @@ void Protocol::onDigest(const ReplicaDigest& message, Clock::time_point /*now*/)
   }
   const int index = admit(message.mission_hash, message.epoch, message.round, message.robot_id, "digest");
   if (index < 0) return;
-  const long long turn = turnOf(message.round, index);
-  if (turn < static_cast<long long>(digest_after_.size())) {
+  const long long slot = slotOf(message.round, index);
+  if (const long long turn = turnAtSlot(slot); turn >= 0) {
     checkDigest(turn, message.digest, message.robot_id);
   } else {
-    pending_digests_.emplace(turn, PendingDigest{message.digest, message.robot_id});
+    pending_digests_.emplace(slot, PendingDigest{message.digest, message.robot_id});
   }
 }
 
@@ -331,12 +336,16 @@ bool Protocol::legal(int robot, int node) {
 }
 
 void Protocol::apply(int robot, int node) {
+  const long long slot = slotOf(static_cast<std::uint32_t>(env_->round()), robot);
   env_->step(node);
   if (chooser_) chooser_->observe(*env_, robot, node);
   applied_cells_.push_back(node);
+  applied_robots_.push_back(robot);
   digest_after_.push_back(replicaDigest(*env_));
   const long long turn = static_cast<long long>(digest_after_.size()) - 1;
-  const auto [first, last] = pending_digests_.equal_range(turn);
+  if (static_cast<long long>(turn_at_slot_.size()) <= slot) turn_at_slot_.resize(static_cast<std::size_t>(slot) + 1, -1);
+  turn_at_slot_[static_cast<std::size_t>(slot)] = turn;
+  const auto [first, last] = pending_digests_.equal_range(slot);
   for (auto it = first; it != last; ++it) checkDigest(turn, it->second.digest, it->second.robot_id);
   pending_digests_.erase(first, last);
 }
@@ -348,10 +357,11 @@ void Protocol::drain() {
     state_ = ProtocolState::planning;
     log("every robot of " + mission_->source + " heard: planning");
   }
-  // Turns in (round, id) order; a dead robot's turns will be skipped here by the dead-peer layer.
+  // Turns in the replica's order (round by round); a dead robot's turns will be skipped here by
+  // the dead-peer layer.
   while (state_ == ProtocolState::planning && !env_->done()) {
     const int robot = env_->currentRobot();
-    const long long turn = static_cast<long long>(applied_cells_.size());
+    const long long slot = slotOf(static_cast<std::uint32_t>(env_->round()), robot);
     const std::uint32_t round = static_cast<std::uint32_t>(env_->round());
     if (robot == my_index_ && my_index_ >= 0) {
       const int node = chooser_->choose(*env_, robot);
@@ -376,7 +386,7 @@ void Protocol::drain() {
       transport_->publish(digest);
       continue;
     }
-    const auto it = pending_choices_.find(turn);
+    const auto it = pending_choices_.find(slot);
     if (it == pending_choices_.end()) break;  // waiting for that robot's choice
     const int node = it->second;
     pending_choices_.erase(it);

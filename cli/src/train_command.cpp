@@ -60,6 +60,8 @@ constexpr const char* kTrainHelp =
     "                        0: the fixed f); may change when resuming\n"
     "  --guide-held          heuristic guidance also on candidates another robot holds (as the\n"
     "                        paper and policy format 1; default: those keep their own score)\n"
+    "  --turn-order O        who acts next within a round: ids (default, the paper's order) or\n"
+    "                        fewest-free (the robot with the fewest free candidates first)\n"
     "  --export FILE         also copy the final policy to FILE\n"
     "  --help                this text\n";
 
@@ -89,7 +91,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
-                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward"},
+                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -129,6 +131,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.policy.lookahead = static_cast<int>(args.integer("--lookahead", 0, 64, o.policy.lookahead));
   o.policy.lookahead_side = static_cast<int>(args.integer("--lookahead-side", 0, 4096, 0));
   o.policy.guide_held = args.has("--guide-held");
+  if (const auto t = args.value("--turn-order")) o.policy.turn_order = policy::parseTurnOrder(*t, "dodge train: --turn-order");
 
   train::Trainer trainer(o);
   const long long start_episodes = trainer.episodes();

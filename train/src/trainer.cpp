@@ -145,10 +145,11 @@ void Trainer::State::saveCheckpoint() const {
               {"baseline_bits", bits(baselines[static_cast<std::size_t>(robots)])},
               {"baseline_valid", baseline_valid[static_cast<std::size_t>(robots)]},
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
-              // Like the learning rate, gamma, f and the guidance rule may change when a run
+              // Like the learning rate, gamma, f, the guidance rule and the turn order may change when a run
               // resumes; recorded so that a checkpoint says what it was last trained with.
               {"gamma_bits", bits(c.gamma)}, {"lookahead", c.lookahead},
               {"lookahead_side", c.lookahead_side}, {"guide_held", c.guide_held ? 1 : 0},
+              {"turn_order", static_cast<int>(c.turn_order)},
               {"group", options.group},
               {"all_robots_learn", options.all_robots_learn ? 1 : 0},
               {"reward", options.reward == Reward::kLargest ? 1 : 0}};

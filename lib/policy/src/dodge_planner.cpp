@@ -18,6 +18,7 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
     policy_.config.lookahead_side = 0;
   }
   if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
+  if (options_.turn_order) policy_.config.turn_order = *options_.turn_order;
 }
 
 int DodgePlanner::blockSize(const plan::Problem& problem) const {
@@ -136,6 +137,11 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        Kind::kText,
        "yes|no",
        {"heuristic guidance also on candidates another robot holds", "(default: the policy file's; format 1 files: yes)"}},
+      {"turn-order",
+       Kind::kText,
+       "O",
+       {"who acts next within a round: ids (the paper's order) or", "fewest-free (fewest free candidates first; default: the",
+        "policy file's)"}},
       {"block",
        Kind::kText,
        "auto|N",
@@ -161,6 +167,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
     }
     if (const auto f = values.integer("lookahead")) o.lookahead = static_cast<int>(*f);
     if (const auto s = values.integer("lookahead-side")) o.lookahead_side = static_cast<int>(*s);
+    if (const auto t = values.text("turn-order")) o.turn_order = parseTurnOrder(*t, "turn-order");
     if (const auto b = values.text("block")) o.block = parseBlockSize(*b, "block");
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");

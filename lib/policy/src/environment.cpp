@@ -9,6 +9,14 @@
 
 namespace dodge::policy {
 
+const char* toString(TurnOrder order) { return order == TurnOrder::kFewestFreeFirst ? "fewest-free" : "ids"; }
+
+TurnOrder parseTurnOrder(const std::string& text, const std::string& field) {
+  if (text == "ids") return TurnOrder::kIds;
+  if (text == "fewest-free") return TurnOrder::kFewestFreeFirst;
+  throw UsageError(field + ": expected ids or fewest-free, found '" + text + "'");
+}
+
 int lookaheadFor(const EnvConfig& c, int rows, int cols) {
   if (c.lookahead_side <= 0) return c.lookahead;
   return std::max(1, (std::max(rows, cols) + c.lookahead_side / 2) / c.lookahead_side);
@@ -75,6 +83,8 @@ CoverageEnv::CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> sta
   horizon_ = (remaining + static_cast<int>(m) - 1) / static_cast<int>(m);
   done_ = config_.training_horizon ? horizon_ == 0 : fullCoverage();
   bfs_depth_.assign(n, -1);
+  seen_.assign(n, 0);
+  orderRestOfRound();
 }
 
 CoverageEnv::CoverageEnv(std::shared_ptr<const map::CellGrid> grid, std::vector<map::CellId> starts, std::vector<int> ids,
@@ -165,6 +175,40 @@ void CoverageEnv::potentialNodes(int robot, int cell, std::vector<int>& out) con
   for (int v : bfs_queue_) bfs_depth_[static_cast<std::size_t>(v)] = -1;
 }
 
+int CoverageEnv::freeCandidates(int robot) const {
+  // Scans the robot's own cells' neighbours rather than the grid: a turn costs O(cells) for the
+  // whole team.
+  if (++stamp_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0U);
+    stamp_ = 1;
+  }
+  int count = 0;
+  for (const int c : chosen_[static_cast<std::size_t>(robot)]) {
+    for (map::CellId nb : graph_.neighbours(c)) {
+      if (nb == map::kNoCell || holders_[static_cast<std::size_t>(nb)] != 0 || !grid_->isFree(nb)) continue;
+      unsigned& mark = seen_[static_cast<std::size_t>(nb)];
+      if (mark == stamp_) continue;
+      mark = stamp_;
+      ++count;
+    }
+  }
+  return count;
+}
+
+void CoverageEnv::orderRestOfRound() {
+  if (config_.turn_order != TurnOrder::kFewestFreeFirst || done_) return;
+  order_key_.resize(order_.size());
+  for (std::size_t k = static_cast<std::size_t>(turn_); k < order_.size(); ++k) {
+    const int r = order_[k];
+    const int free = freeCandidates(r);
+    order_key_[static_cast<std::size_t>(r)] = free == 0 ? cells() + 1 : free;
+  }
+  std::sort(order_.begin() + turn_, order_.end(), [&](int a, int b) {
+    const int ka = order_key_[static_cast<std::size_t>(a)], kb = order_key_[static_cast<std::size_t>(b)];
+    return ka != kb ? ka < kb : ids_[static_cast<std::size_t>(a)] < ids_[static_cast<std::size_t>(b)];
+  });
+}
+
 void CoverageEnv::applyCell(int robot, map::CellId cell) {
   auto& flag = member_[static_cast<std::size_t>(robot) * static_cast<std::size_t>(cells()) + static_cast<std::size_t>(cell)];
   flag = 1;
@@ -203,6 +247,7 @@ void CoverageEnv::claim(int robot, map::CellId cell) {
   }
   applyCell(robot, cell);
   if (!config_.training_horizon && fullCoverage()) done_ = true;
+  orderRestOfRound();
 }
 
 void CoverageEnv::advanceTurn() {
@@ -215,6 +260,7 @@ void CoverageEnv::advanceTurn() {
     ++round_;
     if (config_.training_horizon && round_ > horizon_) done_ = true;
   }
+  orderRestOfRound();
 }
 
 plan::Partition CoverageEnv::partition() const {

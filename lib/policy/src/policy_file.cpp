@@ -135,7 +135,8 @@ TensorFile encodePolicy(const PolicyConfig& config, const PolicyParams<float>& p
                  {"lookahead", config.lookahead},
                  {"lookahead_side", config.lookahead_side},
                  {"format", kPolicyFormat},
-                 {"guide_held", config.guide_held ? 1 : 0}};
+                 {"guide_held", config.guide_held ? 1 : 0},
+                 {"turn_order", static_cast<int>(config.turn_order)}};
   file.tensors = paramsToTensors(params, "");
   const Replay r = replay(config, params, nullptr);
   const int decisions = static_cast<int>(r.actions.size());
@@ -168,6 +169,7 @@ LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
   const int format = file.fields.contains("format") ? intField(file, "format", source, 1, kPolicyFormat) : 1;
   c.guide_held = format >= 2 ? intField(file, "guide_held", source, 0, 1) == 1 : true;
   c.lookahead_side = format >= 3 ? intField(file, "lookahead_side", source, 0, 4096) : 0;
+  c.turn_order = format >= 4 ? static_cast<TurnOrder>(intField(file, "turn_order", source, 0, 1)) : TurnOrder::kIds;
   out.params.resize(c);
   tensorsToParams(file, "", source, out.params);
   std::size_t expected = 0;

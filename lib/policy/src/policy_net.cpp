@@ -14,6 +14,7 @@ EnvConfig PolicyConfig::envConfig(bool training_horizon) const {
   c.use_apf = use_apf;
   c.lookahead = lookahead;
   c.lookahead_side = lookahead_side;
+  c.turn_order = turn_order;
   c.training_horizon = training_horizon;
   return c;
 }

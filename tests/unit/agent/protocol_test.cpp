@@ -82,8 +82,8 @@ testing::AssertionResult replicasAgree(const Fleet& fleet) {
 }
 
 // The same chooser played by one process over the whole episode.
-plan::Partition singleProcess(const config::Mission& mission) {
-  FirstCandidateChooser chooser;
+plan::Partition singleProcess(const config::Mission& mission, policy::EnvConfig config = {}) {
+  FirstCandidateChooser chooser(config);
   policy::CoverageEnv env = missionReplica(mission, chooser.envConfig());
   while (!env.done()) {
     const int robot = env.currentRobot();
@@ -122,6 +122,28 @@ TEST(Protocol, ReorderedAndDuplicatedDeliveryGivesTheInOrderReplica) {
       EXPECT_EQ(r->rejectedTotal(), r->rejected(Rejection::duplicate_round)) << "seed " << seed;
     }
     EXPECT_GT(duplicates, 0U) << "seed " << seed << ": the bus should have duplicated something";
+  }
+}
+
+// Under the fewest-free turn order a round's turns are not in id order; choices and digests are
+// matched by (round, robot) all the same, however the bus delivers them.
+TEST(Protocol, AnotherTurnOrderGivesTheSingleProcessReplica) {
+  policy::EnvConfig config;
+  config.turn_order = policy::TurnOrder::kFewestFreeFirst;
+  const ChooserFactory factory = [&](const config::Mission&, int) -> std::unique_ptr<ChoicePolicy> {
+    return std::make_unique<FirstCandidateChooser>(config);
+  };
+  const plan::Partition single = singleProcess(smallMission(), config);
+  for (std::uint64_t seed = 0; seed <= 3; ++seed) {
+    Fleet fleet(seed == 0 ? BusOptions{} : BusOptions{seed, true, 0.3}, factory);
+    fleet.run(4000);
+    ASSERT_TRUE(replicasAgree(fleet)) << "seed " << seed;
+    expectSamePartition(fleet.robots[0]->replica().partition(), single);
+    // Some round went in another order than ids: a turn's robot is not its place in the round.
+    const auto log = fleet.robots[0]->appliedLog();
+    bool reordered = false;
+    for (std::size_t t = 0; t < log.size(); ++t) reordered |= log[t].first != static_cast<int>(t % kRobots);
+    EXPECT_TRUE(reordered) << "seed " << seed;
   }
 }
 

@@ -46,6 +46,44 @@ TEST(CoverageEnv, RobotsActInIdOrder) {
   EXPECT_EQ(env.currentRobot(), 1);
 }
 
+// An open 3 x 4 grid: robot 0 (id 0) in the middle at 5, robot 1 (id 1) in the corner at 0,
+// robot 2 (id 2) in the far corner at 11.
+//   0  1  2  3
+//   4  5  6  7
+//   8  9 10 11
+TEST(CoverageEnv, TheMostHemmedInRobotActsFirstWhenAsked) {
+  const map::CellGrid grid = map::parseTextMap("....\n....\n....\n", "open").grid;
+  EnvConfig config;
+  config.turn_order = TurnOrder::kFewestFreeFirst;
+  CoverageEnv env(grid, {5, 0, 11}, {0, 1, 2}, config);
+  EXPECT_EQ(env.freeCandidates(0), 4);
+  EXPECT_EQ(env.freeCandidates(1), 2);
+  EXPECT_EQ(env.freeCandidates(2), 2);
+  EXPECT_EQ(env.currentRobot(), 1);  // 2 free candidates, as robot 2, and the lower id
+  env.step(1);                       // robot 1: {0, 1}
+  EXPECT_EQ(env.currentRobot(), 2);  // 2 free (7, 10) against robot 0's 3 (4, 6, 9)
+  env.step(10);                      // robot 2: {10, 11}
+  EXPECT_EQ(env.currentRobot(), 0);  // the last of round 1
+  EXPECT_EQ(env.round(), 1);
+  env.step(6);  // robot 0: {5, 6}; free: robot 0 4, 2, 7, 9 (4); robot 1 2, 4 (2); robot 2 7, 9 (2)
+  EXPECT_EQ(env.round(), 2);
+  EXPECT_EQ(env.currentRobot(), 1);
+  env.step(2);  // robot 1: {0, 1, 2}; free: robot 0 4, 7, 9 (3), robot 2 still 7, 9 (2)
+  EXPECT_EQ(env.freeCandidates(0), 3);
+  EXPECT_EQ(env.currentRobot(), 2);
+  // A robot with no free candidate acts after every other, though 0 is the fewest.
+  const map::CellGrid strip = map::parseTextMap(".#...\n", "strip").grid;
+  CoverageEnv boxed(strip, {0, 2}, {0, 1}, config);
+  EXPECT_EQ(boxed.freeCandidates(0), 0);
+  EXPECT_EQ(boxed.currentRobot(), 1);
+  // The paper's order is the default.
+  const CoverageEnv by_id(grid, {5, 0, 11}, {0, 1, 2}, EnvConfig{});
+  EXPECT_EQ(by_id.currentRobot(), 0);
+  EXPECT_EQ(parseTurnOrder("fewest-free", "f"), TurnOrder::kFewestFreeFirst);
+  EXPECT_STREQ(toString(TurnOrder::kIds), "ids");
+  EXPECT_THROW(parseTurnOrder("random", "turn-order"), UsageError);
+}
+
 TEST(CoverageEnv, CandidatesAreFreeCellsNextToTheSubareaIncludingOthersCells) {
   const Small s;
   CoverageEnv env = s.env();

@@ -53,7 +53,8 @@ TEST(PolicyFile, RoundTripKeepsConfigParametersAndBehaviour) {
 }
 
 // A format 1 file (no format field) guided every candidate; format 2 says which rule it has;
-// format 3 whether f follows the grid's size (before it, f was fixed).
+// format 3 whether f follows the grid's size (before it, f was fixed); format 4 the turn order
+// (before it, ids).
 TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   PolicyConfig c = smallConfig();
   c.guide_held = true;
@@ -63,15 +64,34 @@ TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   f.fields.erase("format");
   f.fields.erase("guide_held");
   f.fields.erase("lookahead_side");
+  f.fields.erase("turn_order");
   EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
-  f.fields["format"] = 4;
-  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 3, found 4");
+  f.fields["format"] = 5;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 4, found 5");
   f.fields["format"] = 2;
   EXPECT_EQ(decodeError(f), "p.policy: field 'guide_held': expected it in the policy header, found nothing");
   f.fields["guide_held"] = 1;
   EXPECT_EQ(decodePolicy(f, "p.policy").config.lookahead_side, 0);
   f.fields["format"] = 3;
   EXPECT_EQ(decodeError(f), "p.policy: field 'lookahead_side': expected it in the policy header, found nothing");
+  f.fields["lookahead_side"] = 0;
+  EXPECT_EQ(decodePolicy(f, "p.policy").config.turn_order, TurnOrder::kIds);
+  f.fields["format"] = 4;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'turn_order': expected it in the policy header, found nothing");
+  f.fields["turn_order"] = 2;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'turn_order': expected 0 to 1, found 2");
+}
+
+// The turn order is kept, and the test vectors are recorded and replayed under it.
+TEST(PolicyFile, KeepsTheTurnOrder) {
+  PolicyConfig c = smallConfig();
+  c.turn_order = TurnOrder::kFewestFreeFirst;
+  const PolicyParams<float> p = randomParams(c);
+  const TensorFile f = encodePolicy(c, p);
+  EXPECT_EQ(decodePolicy(f, "p.policy").config.turn_order, TurnOrder::kFewestFreeFirst);
+  TensorFile other = f;
+  other.fields["turn_order"] = 0;
+  EXPECT_EQ(decodeError(other).find("test vectors"), std::string("p.policy: ").size());
 }
 
 TEST(PolicyFile, KeepsTheLookaheadFromTheGridsSize) {

@@ -165,8 +165,8 @@ TEST(Trainer, ResumingFromACheckpointContinuesTheSameRun) {
   }
 }
 
-// f of eq. (10) may change when a run resumes: a resume that plays no episode keeps the weights
-// and writes them with the new f, in the policy and in the checkpoint.
+// f of eq. (10) and the turn order may change when a run resumes: a resume that plays no episode
+// keeps the weights and writes them with the new f and order, in the policy and in the checkpoint.
 TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
   TempDir a;
   TrainOptions o = smallRun(a.path());
@@ -180,6 +180,7 @@ TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
   EXPECT_EQ(before.config.lookahead, 2);
   o.policy.lookahead = 5;
   o.policy.lookahead_side = 3;
+  o.policy.turn_order = policy::TurnOrder::kFewestFreeFirst;
   {
     Trainer t(o);
     EXPECT_EQ(t.episodes(), 32);
@@ -190,11 +191,13 @@ TEST(Trainer, ResumingWithAnotherLookaheadKeepsTheWeights) {
   const auto after = policy::loadPolicy(a.path() / "policy.bin");
   EXPECT_EQ(after.config.lookahead, 5);
   EXPECT_EQ(after.config.lookahead_side, 3);
+  EXPECT_EQ(after.config.turn_order, policy::TurnOrder::kFewestFreeFirst);
   EXPECT_TRUE(after.params.embed_w.isApprox(before.params.embed_w, 0.0F));
   EXPECT_TRUE(after.params.dec_v.isApprox(before.params.dec_v, 0.0F));
   const policy::TensorFile checkpoint = policy::readTensorFile(a.path() / "checkpoint.bin");
   EXPECT_EQ(checkpoint.fields.at("lookahead"), 5);
   EXPECT_EQ(checkpoint.fields.at("lookahead_side"), 3);
+  EXPECT_EQ(checkpoint.fields.at("turn_order"), 1);
 }
 
 // Mixed team sizes: batches draw sizes from the first stage up to the current one, the same on

@@ -139,8 +139,12 @@ class Protocol {
   bool holdForLater(std::uint64_t mission_hash, std::uint32_t epoch) const;
   static constexpr std::uint32_t kEpochsAhead = 64;
   static constexpr std::size_t kMaxHeld = 200000;
-  // The turn a (round, robot index) pair is: (round - 1) * robots + index.
-  long long turnOf(std::uint32_t round, int index) const;
+  // The slot of a (round, robot index) pair: (round - 1) * robots + index. Choices and digests
+  // are keyed by slot; under a turn order other than ids (policy::TurnOrder) a round's slots are
+  // applied in the order the replica says, so slot and turn differ.
+  long long slotOf(std::uint32_t round, int index) const;
+  // The turn (index into applied_cells_) at which `slot` was applied, or -1.
+  long long turnAtSlot(long long slot) const;
   // Common checks of a choice or digest; returns the robot index or -1 (counted) when dropped.
   int admit(std::uint64_t mission_hash, std::uint32_t epoch, std::uint32_t round, std::uint32_t robot_id,
             std::string_view what);
@@ -168,17 +172,19 @@ class Protocol {
   std::vector<ReplicaDigest> future_digests_;
   ProtocolState state_ = ProtocolState::joining;
   std::vector<Peer> peers_;                         // by robot index
-  std::map<long long, int> pending_choices_;        // turn -> node, not yet applied
+  std::map<long long, int> pending_choices_;        // slot -> node, not yet applied
   struct PendingDigest {
     std::uint64_t digest;
     std::uint32_t robot_id;
   };
-  // Peers' digests of turns not yet applied, checked when the turn is; a re-delivered digest is
+  // Peers' digests of slots not yet applied, checked when the slot is; a re-delivered digest is
   // simply checked again (digests are checks, never state).
   std::multimap<long long, PendingDigest> pending_digests_;
   std::vector<int> applied_cells_;                  // node applied at each turn
+  std::vector<int> applied_robots_;                 // robot index of each turn
   std::vector<std::uint64_t> digest_after_;         // replica digest after each turn
-  long long max_turns_ = 0;                         // beyond this no plan runs (stale_round)
+  std::vector<long long> turn_at_slot_;             // turn of each slot applied, -1 for one not yet
+  long long max_turns_ = 0;                         // beyond this slot no plan runs (stale_round)
   ReasonCounter<Rejection, kRejectionKinds> rejected_;
   std::uint64_t digest_mismatches_ = 0;
   std::uint64_t heartbeat_sequence_ = 0;

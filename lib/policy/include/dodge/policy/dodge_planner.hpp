@@ -32,6 +32,7 @@ struct DodgeOptions {
   std::optional<double> gamma = std::nullopt;
   std::optional<int> lookahead = std::nullopt;       // a fixed f (replaces lookahead_side)
   std::optional<int> lookahead_side = std::nullopt;  // f from the grid's size (EnvConfig)
+  std::optional<TurnOrder> turn_order = std::nullopt;
   std::optional<bool> guide_held = std::nullopt;
   // Block size of the coarse grid the policy plans on (plan/blocks.hpp): 0 picks it from the map
   // (autoBlockSize), 1 is the cell-level planner.

@@ -1,7 +1,7 @@
 #pragma once
 // The DODGE environment: the paper's sequential decision process (section III, Algorithm 1).
-// Robots expand their subareas T_i round by round, in id order, each seeing every earlier
-// choice. A robot's action is one of its candidate cells C_i^t (eq. 2) or the lazy-evaluation
+// Robots expand their subareas T_i round by round, each once a round (in id order, or the most
+// hemmed-in first: EnvConfig::turn_order), each seeing every earlier choice. A robot's action is one of its candidate cells C_i^t (eq. 2) or the lazy-evaluation
 // node, whose features are all zero. One environment serves training and deployment, so what
 // was trained is what runs.
 //
@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "dodge/map/cell_graph.hpp"
@@ -30,6 +31,17 @@
 #include "dodge/plan/planner.hpp"
 
 namespace dodge::policy {
+
+// Who acts next within a round. Every robot acts once a round either way.
+enum class TurnOrder : std::uint8_t {
+  kIds = 0,  // ascending id, as the paper's Algorithm 1
+  // The robot yet to act this round with the fewest free candidates (cells nobody holds), ties
+  // to the lower id; robots with none act after all others. A robot about to be enclosed claims
+  // before its neighbours close it in: on 60 validation terrains at 20x20 the largest subarea
+  // with 16 robots fell from 1.090 to 1.062 of the ideal with the same weights (README, "Turn
+  // order").
+  kFewestFreeFirst = 1,
+};
 
 struct EnvConfig {
   int max_robots = 20;          // C_l: occupancy slots, so robot ids must be in [0, C_l)
@@ -47,7 +59,13 @@ struct EnvConfig {
   bool shared_starts = false;
   // More robots than C_l, with any distinct ids: the slot rule above. Off: ids in [0, C_l).
   bool wide_teams = false;
+  TurnOrder turn_order = TurnOrder::kIds;
 };
+
+// "ids" and "fewest-free", as the command line spells them; parseTurnOrder throws
+// dodge::UsageError naming `field` for anything else.
+const char* toString(TurnOrder order);
+TurnOrder parseTurnOrder(const std::string& text, const std::string& field);
 
 inline constexpr int kPositionFeatures = 3;  // x, y, w
 inline int featureCount(const EnvConfig& c) { return kPositionFeatures + c.max_robots + 1; }
@@ -56,7 +74,7 @@ int lookaheadFor(const EnvConfig& c, int rows, int cols);
 
 class CoverageEnv {
  public:
-  // starts[k] and ids[k] belong to robot k; robots act in ascending id order. Throws
+  // starts[k] and ids[k] belong to robot k; robots act in config.turn_order. Throws
   // dodge::PlanningError when an id is outside [0, C_l) or repeated, or the problem is invalid
   // (plan::validateProblem).
   CoverageEnv(const map::CellGrid& grid, std::vector<map::CellId> starts, std::vector<int> ids, EnvConfig config);
@@ -98,6 +116,9 @@ class CoverageEnv {
   // Throws std::invalid_argument for an action that is not allowed; the state is unchanged then.
   void step(int node);
 
+  // Free candidates of `robot`: its candidates nobody holds.
+  int freeCandidates(int robot) const;
+
   // Gives `robot` a cell it would have chosen earlier, outside the turn order: re-planning after
   // a robot's death rebuilds a replica from the choices kept (agent/replan.hpp). The cell must be
   // a candidate of the robot (free, not held by it, next to its cells), else
@@ -123,6 +144,7 @@ class CoverageEnv {
   void assignSlots();
   void applyCell(int robot, map::CellId cell);
   void advanceTurn();
+  void orderRestOfRound();
 
   std::shared_ptr<const map::CellGrid> owned_grid_;  // set by the owning constructor only
   const map::CellGrid* grid_;
@@ -130,7 +152,7 @@ class CoverageEnv {
   EnvConfig config_;
   std::vector<map::CellId> starts_;
   std::vector<int> ids_;
-  std::vector<int> order_;              // robot indices in ascending id order
+  std::vector<int> order_;              // robot indices in this round's order; order_[turn_] acts next
   std::vector<float> apf_;              // w per cell
   std::vector<int> slot_;               // wide teams: slot_[r * m + k], robot k's slot as r sees it (-1: an obstacle)
   std::vector<std::uint8_t> member_;    // robots x cells
@@ -144,6 +166,9 @@ class CoverageEnv {
   bool done_ = false;
   mutable std::vector<int> bfs_depth_;  // scratch for potentialNodes, all -1 between calls
   mutable std::vector<int> bfs_queue_;
+  mutable std::vector<unsigned> seen_;  // scratch for freeCandidates: cells marked with stamp_
+  mutable unsigned stamp_ = 0;
+  std::vector<int> order_key_;          // scratch for orderRestOfRound, per robot
 };
 
 }  // namespace dodge::policy

@@ -44,6 +44,7 @@ struct PolicyConfig {
   // turning this off took the overlap on 20 20x20 terrains from 2.4-11.0% to none and the ratio
   // from 1.07-1.25 to 1.07-1.18 (README, "The learned policy on its own").
   bool guide_held = false;
+  TurnOrder turn_order = TurnOrder::kIds;  // who acts next within a round (EnvConfig, format 4)
   // Compute the last encoder block only for the rows the decoder reads (same decisions, less
   // work); off computes it for every node, for benchmarks and the equivalence test.
   bool rows_only_last_block = true;
