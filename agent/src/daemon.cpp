@@ -29,7 +29,7 @@ const char* const kAgentUsage =
     "                   [--threads T] [--frame-id ID]\n"
     "\n"
     "One robot's daemon: joins the fleet of the mission over DDS, plans its subarea with the\n"
-    "others (the DODGE policy, rounds in id order), writes its route, drives it (simulated at\n"
+    "others (the DODGE policy, in rounds), writes its route, drives it (simulated at\n"
     "the mission's speed) and stays until every robot is done. Each route is also published as a\n"
     "ROS 2 nav_msgs/msg/Path on /dodge/robot_K/path (DDS topic rt/dodge/robot_K/path).\n"
     "\n"

@@ -134,8 +134,8 @@ TEST(Cli, DodgeTrimsDoubleClaimsUnlessAskedToKeepThem) {
 
 // By default the subareas are balanced after the trim; --no-balance leaves the policy's sizes.
 TEST(Cli, DodgeBalancesUnlessAskedNotTo) {
-  // 16 robots: the policy alone leaves this terrain uneven (with 8 it is already even).
-  const std::vector<std::string> base{"plan", "--terrain", "20x20:1", "--robots", "16", "--planner", "dodge"};
+  // 20 robots: the policy alone leaves this terrain uneven (with 8 or 16 it is already even).
+  const std::vector<std::string> base{"plan", "--terrain", "20x20:1", "--robots", "20", "--planner", "dodge"};
   const Result balanced = dodge(base);
   std::vector<std::string> no_balance = base;
   no_balance.push_back("--no-balance");

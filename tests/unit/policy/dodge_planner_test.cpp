@@ -169,15 +169,26 @@ TEST(DodgePlanner, DeploymentSettingsReplaceThePolicyFiles) {
   EXPECT_EQ(DodgePlanner(o).policy().config.lookahead_side, 2);
   o.lookahead = 4;
   EXPECT_EQ(DodgePlanner(o).policy().config.lookahead_side, 0);
-  int differ = 0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const map::Terrain t = map::generateTerrain({10, 10, seed, 4});
-    const Problem problem{&t.grid, t.starts, seed};
-    const Partition a = unguided.plan(problem);
-    const Partition b = far.plan(problem);
-    for (std::size_t k = 0; k < a.subareas.size(); ++k) differ += a.subareas[k].cells != b.subareas[k].cells ? 1 : 0;
-  }
-  EXPECT_GT(differ, 0);
+  // Subareas that differ between two planners over three terrains.
+  const auto differing = [](const DodgePlanner& x, const DodgePlanner& y) {
+    int differ = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const map::Terrain t = map::generateTerrain({10, 10, seed, 4});
+      const Problem problem{&t.grid, t.starts, seed};
+      const Partition a = x.plan(problem);
+      const Partition b = y.plan(problem);
+      for (std::size_t k = 0; k < a.subareas.size(); ++k) differ += a.subareas[k].cells != b.subareas[k].cells ? 1 : 0;
+    }
+    return differ;
+  };
+  EXPECT_GT(differing(unguided, far), 0);
+  // The turn order too: the same weights and f, another order, other plans.
+  o.lookahead = 6;
+  EXPECT_EQ(far.policy().config.turn_order, TurnOrder::kIds);
+  o.turn_order = TurnOrder::kFewestFreeFirst;
+  const DodgePlanner hemmed_in_first(o);
+  EXPECT_EQ(hemmed_in_first.policy().config.turn_order, TurnOrder::kFewestFreeFirst);
+  EXPECT_GT(differing(far, hemmed_in_first), 0);
   std::filesystem::remove(path);
 }
 

@@ -2,10 +2,12 @@
 // The daemon's planning protocol as a plain state machine: messages and time in, messages out
 // through a Transport, no DDS and no threads. It runs Algorithm 1 of Liu, Hu, Dong,
 // "Decentralized Coverage Path Planning with Reinforcement Learning and Dual Guidance" across
-// the fleet: rounds in id order; robot i waits for the choices of the robots before it in the
-// round, chooses on its replica with its ChoicePolicy, publishes the NodeChoice and applies it.
-// Every robot applies every choice in the same (round, id) order, buffering early ones, so every
-// replica is the same; a ReplicaDigest after each own choice lets peers and the monitor check.
+// the fleet: rounds, each robot once a round in the order the replica gives (policy::TurnOrder:
+// id order, or the most hemmed-in robot first); robot i waits for the choices of the robots
+// before it in the round, chooses on its replica with its ChoicePolicy, publishes the NodeChoice
+// and applies it. Every robot applies every choice in the same order, buffering early ones keyed
+// by (round, robot), so every replica is the same; a ReplicaDigest after each own choice lets
+// peers and the monitor check.
 //
 // Lifecycle: joining (waiting to hear every robot of the mission with the same mission hash)
 // -> planning (rounds) -> planned (full coverage on the replica). After a death the robot

@@ -1,10 +1,11 @@
 #pragma once
 // DODGE: the learned, decentralized planner of Y. Liu, J. Hu, W. Dong, "Decentralized Coverage
 // Path Planning with Reinforcement Learning and Dual Guidance" (Algorithm 1 with the policy of
-// section IV). Robots expand their subareas round by round in id order with the trained policy
-// until the free cells are covered; a cell claimed twice is then kept in one subarea where the
-// others stay connected without it (overlap_trim.hpp), and border cells move from larger to
-// smaller neighbouring subareas (balance.hpp). Each robot could run this itself from
+// section IV). Robots expand their subareas round by round (in the policy's turn order,
+// environment.hpp) with the trained policy until the free cells are covered; a cell claimed
+// twice is then kept in one subarea where the others stay connected without it
+// (overlap_trim.hpp), and border cells move from larger to smaller neighbouring subareas
+// (balance.hpp). Each robot could run this itself from
 // the shared choices; here one process plays all of them, which gives the same plan.
 
 #include <filesystem>
