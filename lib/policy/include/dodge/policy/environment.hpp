@@ -1,9 +1,9 @@
 #pragma once
 // The DODGE environment: the paper's sequential decision process (section III, Algorithm 1).
 // Robots expand their subareas T_i round by round, each once a round (in id order, or the most
-// hemmed-in first: EnvConfig::turn_order), each seeing every earlier choice. A robot's action is one of its candidate cells C_i^t (eq. 2) or the lazy-evaluation
-// node, whose features are all zero. One environment serves training and deployment, so what
-// was trained is what runs.
+// hemmed-in first: EnvConfig::turn_order), each seeing every earlier choice. A robot's action
+// is one of its candidate cells C_i^t (eq. 2) or the lazy-evaluation node, whose features are
+// all zero. One environment serves training and deployment, so what was trained is what runs.
 //
 // Nodes V_s: every cell of the grid (obstacles included) plus the lazy node, index cells().
 // Node features (x, y, w, o), agent-specific:
