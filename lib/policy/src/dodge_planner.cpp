@@ -51,14 +51,6 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   h.horizon = env.horizon();
   h.uncovered = env.uncovered();
   // A lazy choice changes no cell, so whether its robot had a free candidate can be read after it.
-  std::vector<int> candidates;
-  const auto hasFreeCandidate = [&](const CoverageEnv& e, int robot) {
-    e.candidates(robot, candidates);
-    for (const int c : candidates) {
-      if (e.holders(c) == 0) return true;
-    }
-    return false;
-  };
   int robot = env.currentRobot();  // who acts next, and what it holds before its choice
   std::size_t held = env.chosen(robot).size();
   int overlap = env.overlap();
@@ -66,7 +58,7 @@ DodgePlanner::Detail DodgePlanner::planDetail(const plan::Problem& problem,
   std::function<void(const CoverageEnv&)> after = [&](const CoverageEnv& e) {
     if (round <= h.horizon) {
       if (e.chosen(robot).size() == held) {
-        ++(hasFreeCandidate(e, robot) ? h.lazy_free : h.lazy_enclosed);
+        ++(e.freeCandidates(robot) > 0 ? h.lazy_free : h.lazy_enclosed);
       } else {
         ++h.claims;
         if (e.overlap() > overlap) ++h.overlap_claims;
