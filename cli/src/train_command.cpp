@@ -42,6 +42,10 @@ constexpr const char* kTrainHelp =
     "                        goes on to full coverage as a deployment does and scores the\n"
     "                        largest subarea's excess over coverable / m, and cells held\n"
     "                        twice); may change when resuming\n"
+    "  --teacher T           what the policy learns from: none (default, REINFORCE on the\n"
+    "                        reward) or balanced (imitation of its own episode's subareas\n"
+    "                        after the trim and balance passes; episodes scored as with\n"
+    "                        --reward largest); may change when resuming\n"
     "  --threshold X         add a robot when the baseline reaches -X * coverable cells (0.05)\n"
     "  --stage-episodes N    also add a robot after N episodes in a stage (default 20000)\n"
     "  --min-robots N        first curriculum stage (default 3)\n"
@@ -91,7 +95,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
-                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order"},
+                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order", "--teacher"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -123,6 +127,15 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
       o.reward = train::Reward::kLargest;
     } else {
       throw UsageError("dodge train: --reward: expected horizon or largest, found '" + *r + "'");
+    }
+  }
+  if (const auto t = args.value("--teacher")) {
+    if (*t == "none") {
+      o.teacher = train::Teacher::kNone;
+    } else if (*t == "balanced") {
+      o.teacher = train::Teacher::kBalanced;
+    } else {
+      throw UsageError("dodge train: --teacher: expected none or balanced, found '" + *t + "'");
     }
   }
   o.policy.use_apf = !args.has("--no-apf");

@@ -11,6 +11,7 @@
 
 #include "dodge/core/error.hpp"
 #include "dodge/map/terrain.hpp"
+#include "dodge/plan/balance.hpp"
 #include "dodge/policy/episode.hpp"
 #include "dodge/policy/policy_file.hpp"
 
@@ -88,7 +89,32 @@ double playEpisode(policy::EpisodeRunner<float>& runner, const PolicyParams<floa
   return largestSubareaReward(env);
 }
 
-policy::EnvConfig episodeConfig(const TrainOptions& o) { return o.policy.envConfig(o.reward == Reward::kHorizon); }
+Reward playedReward(const TrainOptions& o) { return o.teacher == Teacher::kBalanced ? Reward::kLargest : o.reward; }
+
+policy::EnvConfig episodeConfig(const TrainOptions& o) { return o.policy.envConfig(playedReward(o) == Reward::kHorizon); }
+
+// Teacher::kBalanced: the label set of each decision of the episode `runner` recorded on `env`.
+std::vector<std::vector<int>> balancedLabels(const policy::EpisodeRunner<float>& runner, const policy::CoverageEnv& env,
+                                             std::span<const map::CellId> starts) {
+  plan::Partition partition = env.partition();
+  plan::runPostPass(env.grid(), starts, partition, plan::PostPass{});
+  std::vector<int> owner(static_cast<std::size_t>(env.cells()), -1);
+  for (std::size_t k = 0; k < partition.subareas.size(); ++k) {
+    for (const map::CellId c : partition.subareas[k].cells) owner[static_cast<std::size_t>(c)] = static_cast<int>(k);
+  }
+  std::vector<std::vector<int>> labels(static_cast<std::size_t>(runner.decisions()));
+  for (int t = 0; t < runner.decisions(); ++t) {
+    const auto& obs = runner.observation(t);
+    const int robot = runner.robotOf(t);
+    auto& set = labels[static_cast<std::size_t>(t)];
+    for (int a = 0; a < obs.lazyAction(); ++a) {
+      const auto c = static_cast<std::size_t>(obs.candidates[static_cast<std::size_t>(a)]);
+      if (obs.candidate_free[static_cast<std::size_t>(a)] != 0 && owner[c] == robot) set.push_back(a);
+    }
+    if (set.empty()) set.push_back(obs.lazyAction());
+  }
+  return labels;
+}
 
 }  // namespace
 
@@ -152,7 +178,8 @@ void Trainer::State::saveCheckpoint() const {
               {"turn_order", static_cast<int>(c.turn_order)},
               {"group", options.group},
               {"all_robots_learn", options.all_robots_learn ? 1 : 0},
-              {"reward", options.reward == Reward::kLargest ? 1 : 0}};
+              {"reward", options.reward == Reward::kLargest ? 1 : 0},
+              {"teacher", options.teacher == Teacher::kBalanced ? 1 : 0}};
   for (std::size_t m = 1; m < baselines.size(); ++m) {
     if (!baseline_valid[m] || static_cast<int>(m) == robots) continue;
     f.fields["baseline_bits_" + std::to_string(m)] = bits(baselines[m]);
@@ -279,15 +306,19 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
         auto& runner = runners[static_cast<std::size_t>(w * group + k)];
         policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, episodeConfig(o));
         EpisodeResult& r = results[static_cast<std::size_t>(g * group + k)];
-        r.reward = playEpisode(runner, params, env, o.reward, policy::Decoding::kSample, &rngs[static_cast<std::size_t>(k)],
-                               learn, r.uncovered);
+        r.reward = playEpisode(runner, params, env, playedReward(o), policy::Decoding::kSample,
+                               &rngs[static_cast<std::size_t>(k)], learn, r.uncovered);
         r.overlap = env.overlap();
         r.lazy = runner.lazyDecisions();
         r.decisions = runner.decisions();
         r.coverable = sc.terrain.grid.freeCount();
         group_sum += r.reward;
+        if (learn && o.teacher == Teacher::kBalanced) {
+          std::fill(coef.begin(), coef.end(), 1.0F);
+          runner.labelGradient(params, balancedLabels(runner, env, sc.terrain.starts), coef, worker_grad);
+        }
       }
-      if (!learn) continue;
+      if (!learn || o.teacher != Teacher::kNone) continue;
       for (int k = 0; k < group; ++k) {
         const double reward = results[static_cast<std::size_t>(g * group + k)].reward;
         const double b = group > 1 ? (group_sum - reward) / (group - 1) : baseline;
@@ -371,7 +402,7 @@ BatchStats Trainer::step() {
   // A batch of a size without a baseline yet only measures it (eq. 13 needs b); groups carry
   // their own baselines.
   const bool had_baseline = s.baseline_valid[team] != 0;
-  const bool learn = had_baseline || s.options.group > 1;
+  const bool learn = had_baseline || s.options.group > 1 || s.options.teacher != Teacher::kNone;
   const std::vector<EpisodeResult> results = s.rollout(robots, learn, s.baselines[team]);
 
   BatchStats st;
@@ -417,7 +448,7 @@ double Trainer::evaluate(int count, std::uint64_t seed, int robots, int size) co
     Scenario sc = drawScenario(rng, {size}, robots, s.options.policy.max_robots);
     policy::CoverageEnv env(sc.terrain.grid, sc.terrain.starts, sc.ids, episodeConfig(s.options));
     int uncovered = 0;
-    total += playEpisode(runner, s.params, env, s.options.reward, policy::Decoding::kGreedy, nullptr, false, uncovered);
+    total += playEpisode(runner, s.params, env, playedReward(s.options), policy::Decoding::kGreedy, nullptr, false, uncovered);
   }
   return total / count;
 }

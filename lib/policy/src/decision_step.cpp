@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dodge::policy {
 
@@ -73,18 +74,37 @@ int DecisionStep<T>::decide(const PolicyParams<T>& params, const CoverageEnv& en
 }
 
 template <typename T>
-T DecisionStep<T>::logProbGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
-                                   int action, T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery) {
+template <typename LogitGradient>
+T DecisionStep<T>::backwardFromLogits(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                                      PolicyParams<T>& grad, RowVectorOut<T> dquery, LogitGradient&& logitGradient) {
   net_.forward(params, obs, query);
   const auto p = net_.probs();
   const Index actions = p.size();
   if (dlogits_.size() < actions) dlogits_.resize(std::max<Index>(actions, 2 * dlogits_.size()));
   auto dl = dlogits_.head(actions);
   dl.setZero();
-  // d(-coef log p_a)/dlogits: the gradient of (-coef) log p_a.
-  logProbBackward<T>(p, net_.actionList(), action, -coef, dl);
+  const T loss = logitGradient(p, dl);
   net_.backward(params, obs, query, dl, grad, dquery);
-  return -coef * std::log(p(action));
+  return loss;
+}
+
+template <typename T>
+T DecisionStep<T>::logProbGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                                   int action, T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery) {
+  return backwardFromLogits(params, obs, query, grad, dquery, [&](VectorIn<T> p, VectorOut<T> dl) {
+    // d(-coef log p_a)/dlogits: the gradient of (-coef) log p_a.
+    logProbBackward<T>(p, net_.actionList(), action, -coef, dl);
+    return -coef * std::log(p(action));
+  });
+}
+
+template <typename T>
+T DecisionStep<T>::labelSetGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                                    std::span<const int> labels, T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery) {
+  return backwardFromLogits(params, obs, query, grad, dquery, [&](VectorIn<T> p, VectorOut<T> dl) {
+    const T mass = labelSetBackward<T>(p, net_.actionList(), labels, -coef, dl);
+    return -coef * std::log(std::max(mass, std::numeric_limits<T>::min()));
+  });
 }
 
 template <typename T>

@@ -1,6 +1,7 @@
 #include "dodge/policy/episode.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace dodge::policy {
 
@@ -68,7 +69,9 @@ void EpisodeRunner<T>::play(const PolicyParams<T>& params, CoverageEnv& env, Dec
 }
 
 template <typename T>
-T EpisodeRunner<T>::gradient(const PolicyParams<T>& params, std::span<const T> coef, PolicyParams<T>& grad) {
+template <typename DecisionGradient>
+T EpisodeRunner<T>::backprop(const PolicyParams<T>& params, std::span<const T> coef, PolicyParams<T>& grad,
+                             DecisionGradient&& decisionGradient) {
   if (!recorded_) throw std::logic_error("gradient: the last episode was not recorded");
   T total = 0;
   const int d = config_.d;
@@ -81,8 +84,7 @@ T EpisodeRunner<T>::gradient(const PolicyParams<T>& params, std::span<const T> c
       const auto decision = static_cast<std::size_t>(chain.decisions[t]);
       SubareaStep<T>& step = chain.steps[t];
       dquery_.setZero();
-      total += step_.logProbGradient(params, observations_[decision], step.state.c, action_of_[decision], coef[r], grad,
-                                     dquery_);
+      total += decisionGradient(decision, step.state.c, coef[r], dquery_);
       dstate_.c += dquery_;
       // LSTM step t made steps[t].state from the state before it.
       dprev_.h.setZero(d);
@@ -93,6 +95,25 @@ T EpisodeRunner<T>::gradient(const PolicyParams<T>& params, std::span<const T> c
     }
   }
   return total;
+}
+
+template <typename T>
+T EpisodeRunner<T>::gradient(const PolicyParams<T>& params, std::span<const T> coef, PolicyParams<T>& grad) {
+  return backprop(params, coef, grad, [&](std::size_t decision, RowVectorIn<T> query, T c, RowVectorOut<T> dquery) {
+    return step_.logProbGradient(params, observations_[decision], query, action_of_[decision], c, grad, dquery);
+  });
+}
+
+template <typename T>
+T EpisodeRunner<T>::labelGradient(const PolicyParams<T>& params, std::span<const std::vector<int>> labels,
+                                  std::span<const T> coef, PolicyParams<T>& grad) {
+  if (labels.size() != static_cast<std::size_t>(decisions_)) {
+    throw std::invalid_argument("labelGradient: " + std::to_string(labels.size()) + " label sets for " +
+                                std::to_string(decisions_) + " decisions");
+  }
+  return backprop(params, coef, grad, [&](std::size_t decision, RowVectorIn<T> query, T c, RowVectorOut<T> dquery) {
+    return step_.labelSetGradient(params, observations_[decision], query, labels[decision], c, grad, dquery);
+  });
 }
 
 template <typename T>

@@ -443,6 +443,16 @@ void logProbBackward(VectorIn<T> p, RowList allowed, Index action, std::type_ide
   dlogits(action) += coef;
 }
 
+template <typename T>
+T labelSetBackward(VectorIn<T> p, RowList allowed, RowList labels, std::type_identity_t<T> coef, VectorOut<T> dlogits) {
+  T mass = 0;
+  for (int a : labels) mass += p(a);
+  for (int j : allowed) dlogits(j) -= coef * p(j);
+  const T n = static_cast<T>(labels.size());
+  for (int a : labels) dlogits(a) += mass > T(0) ? coef * p(a) / mass : coef / n;
+  return mass;
+}
+
 #define DODGE_INSTANTIATE_LAYERS(T)                                                                                  \
   template void linearForward<T>(MatrixIn<T>, MatrixIn<T>, RowVectorIn<T>, MatrixOut<T>);                            \
   template void linearBackward<T>(MatrixIn<T>, MatrixIn<T>, MatrixIn<T>, MatrixOut<T>, MatrixOut<T>,                 \
@@ -488,7 +498,8 @@ void logProbBackward(VectorIn<T> p, RowList allowed, Index action, std::type_ide
                                                  MatrixIn<T>, VectorIn<T>, AdditiveAttentionCache<T>&, MatrixOut<T>, \
                                                  RowVectorOut<T>, MatrixOut<T>, MatrixOut<T>, VectorOut<T>);         \
   template void maskedSoftmaxForward<T>(VectorIn<T>, RowList, VectorOut<T>);                                         \
-  template void logProbBackward<T>(VectorIn<T>, RowList, Index, std::type_identity_t<T>, VectorOut<T>);
+  template void logProbBackward<T>(VectorIn<T>, RowList, Index, std::type_identity_t<T>, VectorOut<T>);            \
+  template T labelSetBackward<T>(VectorIn<T>, RowList, RowList, std::type_identity_t<T>, VectorOut<T>);
 
 DODGE_INSTANTIATE_LAYERS(float)
 DODGE_INSTANTIATE_LAYERS(double)

@@ -123,6 +123,8 @@ void observe(const CoverageEnv& env, int robot, const PolicyConfig& config, Obse
     }
   }
   env.candidates(robot, obs.candidates);
+  obs.candidate_free.clear();
+  for (int cell : obs.candidates) obs.candidate_free.push_back(env.holders(cell) == 0 ? 1 : 0);
   obs.potential_begin.clear();
   obs.potential.clear();
   static thread_local std::vector<int> reach;

@@ -86,6 +86,46 @@ void checkWholeLossGradient(bool hg) {
 TEST(EpisodeRunner, WholeLossGradientMatchesFiniteDifferences) { checkWholeLossGradient(true); }
 TEST(EpisodeRunner, WholeLossGradientWithoutGuidance) { checkWholeLossGradient(false); }
 
+// With each decision's label set the action it took, the imitation gradient is REINFORCE's with
+// the same coefficients; with every action in the set there is nothing to learn.
+TEST(EpisodeRunner, LabelGradientOfTheChosenActionsIsTheReinforceGradient) {
+  const PolicyConfig config = tinyConfig(true);
+  const map::CellGrid grid = map::parseTextMap("....\n.#..\n....\n..#.\n", "g").grid;
+  Rng init(5);
+  PolicyParams<double> params;
+  params.initialize(config, init);
+  CoverageEnv env(grid, {0, 15}, {3, 1}, config.envConfig(true));
+  EpisodeRunner<double> runner(config);
+  Rng rng(9);
+  runner.play(params, env, Decoding::kSample, &rng, true);
+  ASSERT_GT(runner.decisions(), 6);
+  std::vector<std::vector<int>> taken, every;
+  for (int t = 0; t < runner.decisions(); ++t) {
+    taken.push_back({runner.actionOf(t)});
+    every.emplace_back();
+    for (int a = 0; a < runner.observation(t).actions(); ++a) every.back().push_back(a);
+  }
+  const std::vector<double> coef{0.7, -1.3};
+  PolicyParams<double> reinforce, labelled, none;
+  reinforce.resize(config);
+  labelled.resize(config);
+  none.resize(config);
+  const double l0 = runner.gradient(params, coef, reinforce);
+  EXPECT_NEAR(runner.labelGradient(params, taken, coef, labelled), l0, 1e-12);
+  const std::span<const double> r = reinforce.values(), l = labelled.values();
+  double largest = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    EXPECT_NEAR(l[i], r[i], 1e-12 * (1 + std::abs(r[i]))) << "parameter " << i;
+    largest = std::max(largest, std::abs(r[i]));
+  }
+  EXPECT_GT(largest, 1e-3);
+
+  EXPECT_NEAR(runner.labelGradient(params, every, coef, none), 0.0, 1e-12);
+  for (const double v : none.values()) EXPECT_NEAR(v, 0.0, 1e-12);
+  EXPECT_THROW(runner.labelGradient(params, std::span<const std::vector<int>>(every.data(), 1), coef, none),
+               std::invalid_argument);
+}
+
 TEST(EpisodeRunner, GreedyDeploymentAlwaysReachesFullCoverage) {
   // An untrained policy is arbitrary; the forced expansion after a lazy round still ends it.
   PolicyConfig config = tinyConfig(true);

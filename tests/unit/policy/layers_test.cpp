@@ -563,6 +563,40 @@ TEST(MaskedSoftmax, LogProbGradientMatchesFiniteDifferences) {
   expectGradient("dlogits", logits, dlogits, loss);
 }
 
+// The imitation loss over a set of labels: its gradient matches finite differences, a single
+// label gives logProbBackward's, and labels whose probability underflows share the pull evenly.
+TEST(MaskedSoftmax, LabelSetGradientMatchesFiniteDifferences) {
+  Rng rng(83);
+  const std::vector<int> allowed{0, 2, 3, 6};
+  const std::vector<int> labels{2, 6};
+  const double coef = -1.3;
+  Vd logits = randomVector(7, rng, 2.0), p(7);
+  auto loss = [&] {
+    maskedSoftmaxForward<double>(logits, allowed, p);
+    return coef * std::log(p(2) + p(6));
+  };
+  loss();
+  Vd dlogits = Vd::Zero(7);
+  EXPECT_NEAR(labelSetBackward<double>(p, allowed, labels, coef, dlogits), p(2) + p(6), 1e-15);
+  for (int j : {1, 4, 5}) EXPECT_EQ(dlogits(j), 0.0) << "masked index " << j;
+  expectGradient("dlogits", logits, dlogits, loss);
+
+  Vd single = Vd::Zero(7), expected = Vd::Zero(7);
+  labelSetBackward<double>(p, allowed, std::vector<int>{3}, coef, single);
+  logProbBackward<double>(p, allowed, 3, coef, expected);
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(single(j), expected(j), 1e-15) << "index " << j;
+
+  Vd hard = Vd::Zero(7), q(7);
+  hard(0) = 800.0;  // p(2) and p(6) are exactly 0
+  maskedSoftmaxForward<double>(hard, allowed, q);
+  ASSERT_EQ(q(2) + q(6), 0.0);
+  Vd dhard = Vd::Zero(7);
+  EXPECT_EQ(labelSetBackward<double>(q, allowed, labels, coef, dhard), 0.0);
+  EXPECT_NEAR(dhard(2), coef / 2, 1e-15);
+  EXPECT_NEAR(dhard(6), coef / 2, 1e-15);
+  EXPECT_NEAR(dhard(0), -coef, 1e-15);
+}
+
 // ---- Conventions --------------------------------------------------------------------------------
 
 // Calling a backward twice adds the same gradient again: every gradient doubles.

@@ -65,6 +65,14 @@ TEST(Trainer, TheLargestSubareaRewardRaisesItself) {
   expectAShortRunLearns(o, "largest subarea, groups of 4");
 }
 
+// Imitating the balanced version of its own subareas raises the largest-subarea score.
+TEST(Trainer, ImitatingItsBalancedSubareasRaisesTheLargestSubareaReward) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.teacher = Teacher::kBalanced;
+  expectAShortRunLearns(o, "balanced teacher");
+}
+
 // Scored by hand: robots at both ends of a 1x6 corridor, one takes four cells and the other two.
 TEST(Trainer, TheLargestSubareaRewardIsTheExcessOverTheIdealSize) {
   const map::CellGrid grid(1, 6, std::vector<std::uint8_t>(6, 0));

@@ -35,6 +35,19 @@ enum class Reward {
   kLargest,
 };
 
+// What the policy learns from.
+enum class Teacher {
+  // REINFORCE on the reward, eqs. (12)-(13) (the paper).
+  kNone,
+  // Imitation of the balanced version of its own subareas: each episode is played to full
+  // coverage under the deployment's rules, its partition trimmed and balanced (plan::runPostPass,
+  // the passes of the default plan), and every decision learns -log pi(E), E being the decision's
+  // candidates nobody held that the balanced partition gives to the deciding robot, or the lazy
+  // node where there is none. The states are the policy's own (sampled), so it learns what to do
+  // where its own choices lead (DAgger, Ross et al. 2011). The reward is then only reported.
+  kBalanced,
+};
+
 // The kLargest score of an episode played to its end.
 double largestSubareaReward(const policy::CoverageEnv& env);
 
@@ -57,6 +70,9 @@ struct TrainOptions {
   bool all_robots_learn = false;
   // May change when a run resumes (recorded in the checkpoint).
   Reward reward = Reward::kHorizon;
+  // May change when a run resumes (recorded in the checkpoint). kBalanced plays and scores
+  // episodes as Reward::kLargest does, whatever `reward` says.
+  Teacher teacher = Teacher::kNone;
   int min_robots = 3;
   int max_robots = 8;
   bool curriculum = true;     // false: always max_robots robots

@@ -86,12 +86,20 @@ class DecisionStep {
   // Re-runs the forward pass, so the network's buffers hold this decision afterwards.
   T logProbGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query, int action,
                     T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery);
+  // -coef * log of the probability of choosing any action of `labels` (a non-empty subset of the
+  // recorded observation's actions), and its gradient: grad +=, dquery +=.
+  T labelSetGradient(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                     std::span<const int> labels, T coef, PolicyParams<T>& grad, RowVectorOut<T> dquery);
   // The same loss alone (for gradient checks).
   T logProbLoss(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query, int action, T coef);
 
   PolicyNet<T>& net() { return net_; }
 
  private:
+  // Forward, logitGradient(p, dlogits) (dlogits zeroed; returns the loss), backward.
+  template <typename LogitGradient>
+  T backwardFromLogits(const PolicyParams<T>& params, const Observation<T>& obs, RowVectorIn<T> query,
+                       PolicyParams<T>& grad, RowVectorOut<T> dquery, LogitGradient&& logitGradient);
   PolicyNet<T> net_;
   std::vector<float> node_features_;
   Vector<T> dlogits_;

@@ -33,10 +33,19 @@ class EpisodeRunner {
   // decisions (REINFORCE with coef[r] = R - b for the robots that learn, 0 for the others).
   // Returns L.
   T gradient(const PolicyParams<T>& params, std::span<const T> coef, PolicyParams<T>& grad);
+  // Adds to `grad` the gradient of  L = coef[r] * sum_t -log pi(labels[t])  over the recorded
+  // decisions, where pi(E) is the probability of choosing any action of E (a non-empty set of
+  // decision t's actions): imitation of a teacher's choices (TrainOptions::teacher). Returns L.
+  T labelGradient(const PolicyParams<T>& params, std::span<const std::vector<int>> labels, std::span<const T> coef,
+                  PolicyParams<T>& grad);
   // L alone, by replaying the recorded decisions (for gradient checks).
   T loss(const PolicyParams<T>& params, std::span<const T> coef);
 
   int decisions() const { return decisions_; }
+  // Of the last recorded episode: decision t's robot (index), action and observation.
+  int robotOf(int decision) const { return robot_of_[static_cast<std::size_t>(decision)]; }
+  int actionOf(int decision) const { return action_of_[static_cast<std::size_t>(decision)]; }
+  const Observation<T>& observation(int decision) const { return observations_[static_cast<std::size_t>(decision)]; }
   int lazyDecisions() const { return lazy_decisions_; }
   PolicyNet<T>& net() { return step_.net(); }
 
@@ -50,6 +59,11 @@ class EpisodeRunner {
   // The state before step s of a chain (zeros before the first).
   const LstmState<T>& before(const RobotChain& chain, std::size_t s) const { return s == 0 ? zero_ : chain.steps[s - 1].state; }
   Observation<T>& observationSlot(int decision);
+  // Back-propagation through each robot's chain of the recorded episode, with robot r's decision
+  // gradients from decisionGradient(decision, query, coef[r], dquery), which returns its loss.
+  template <typename DecisionGradient>
+  T backprop(const PolicyParams<T>& params, std::span<const T> coef, PolicyParams<T>& grad,
+             DecisionGradient&& decisionGradient);
 
   PolicyConfig config_;
   DecisionStep<T> step_;

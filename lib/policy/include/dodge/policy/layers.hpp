@@ -344,5 +344,11 @@ void maskedSoftmaxForward(VectorIn<T> logits, RowList allowed, VectorOut<T> p);
 template <typename T>
 void logProbBackward(VectorIn<T> p, RowList allowed, Index action, std::type_identity_t<T> coef,
                      VectorOut<T> dlogits);
+// Gradient of coef * log sum_{a in labels} p[a] (the probability of choosing any of `labels`, a
+// non-empty subset of `allowed`): dlogits[j] += coef * (q[j] - p[j]) for j in allowed, where q is p
+// on the labels renormalised to sum 1 (uniform on them if their probability underflows to 0).
+// Returns sum_{a in labels} p[a].
+template <typename T>
+T labelSetBackward(VectorIn<T> p, RowList allowed, RowList labels, std::type_identity_t<T> coef, VectorOut<T> dlogits);
 
 }  // namespace dodge::policy

@@ -15,6 +15,7 @@
 // every node, so the decision is the same as with the full block.
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -109,6 +110,7 @@ template <typename T>
 struct Observation {
   Matrix<T> features;               // [N×F] node features of V_s^t as this agent sees them
   std::vector<int> candidates;      // C_i^t, ascending; action k < K is candidates[k], K is lazy
+  std::vector<std::uint8_t> candidate_free;  // [K] 1 where no robot held the candidate
   std::vector<int> potential_begin; // [K+1] CSR offsets into potential
   std::vector<int> potential;       // P_j of each candidate (node ids)
   std::vector<int> rows;            // nodes the decoder reads, padded to a multiple of kRowBucket
