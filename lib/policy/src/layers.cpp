@@ -498,7 +498,7 @@ T labelSetBackward(VectorIn<T> p, RowList allowed, RowList labels, std::type_ide
                                                  MatrixIn<T>, VectorIn<T>, AdditiveAttentionCache<T>&, MatrixOut<T>, \
                                                  RowVectorOut<T>, MatrixOut<T>, MatrixOut<T>, VectorOut<T>);         \
   template void maskedSoftmaxForward<T>(VectorIn<T>, RowList, VectorOut<T>);                                         \
-  template void logProbBackward<T>(VectorIn<T>, RowList, Index, std::type_identity_t<T>, VectorOut<T>);            \
+  template void logProbBackward<T>(VectorIn<T>, RowList, Index, std::type_identity_t<T>, VectorOut<T>);              \
   template T labelSetBackward<T>(VectorIn<T>, RowList, RowList, std::type_identity_t<T>, VectorOut<T>);
 
 DODGE_INSTANTIATE_LAYERS(float)
