@@ -61,13 +61,12 @@ int DecisionStep<T>::decide(const PolicyParams<T>& params, const CoverageEnv& en
                             const ForcedExpansion& rule, Decoding decoding, Rng* rng, Observation<T>& obs) {
   evaluate(params, env, robot, query, obs);
   const int lazy = obs.lazyAction();
-  int free_candidates = 0;
-  for (const int cell : obs.candidates) free_candidates += env.holders(cell) == 0 ? 1 : 0;
+  const int free_candidates = static_cast<int>(std::count(obs.candidate_free.begin(), obs.candidate_free.end(), 1));
   const auto mode = rule.mode(env.robots(), lazy, free_candidates);
   if (mode == ForcedExpansion::Mode::kNone) return pickAction<T>(net_.probs(), {}, decoding, rng);
   allowed_.assign(static_cast<std::size_t>(obs.actions()), 0);
   for (int a = 0; a < lazy; ++a) {
-    const bool free = env.holders(obs.candidates[static_cast<std::size_t>(a)]) == 0;
+    const bool free = obs.candidate_free[static_cast<std::size_t>(a)] != 0;
     allowed_[static_cast<std::size_t>(a)] = mode == ForcedExpansion::Mode::kAnyCandidate || free ? 1 : 0;
   }
   return pickAction<T>(net_.probs(), allowed_, decoding, rng);
