@@ -2,7 +2,7 @@
 # Stops the training run cleanly (SIGINT: it checkpoints), copies what resuming needs into
 # configs/policy/ (checkpoint, learning curve, the policy as the shipped dodge.policy), and
 # with --restart starts the run again from that checkpoint, passing any further options to
-# `dodge train` (e.g. --lr 1e-4 --mix-sizes, which the shipped run uses).
+# `dodge train` (the options the shipped run last used: configs/policy/README.md).
 # usage: deploy/snapshot-training.sh [RUN_DIR] [--restart [TRAIN OPTIONS]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
