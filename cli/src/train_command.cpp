@@ -46,6 +46,10 @@ constexpr const char* kTrainHelp =
     "                        reward) or balanced (imitation of its own episode's subareas\n"
     "                        after the trim and balance passes; episodes scored as with\n"
     "                        --reward largest); may change when resuming\n"
+    "  --teacher-weight W    with --teacher balanced, what an episode's labels weigh:\n"
+    "                        uniform (default) or excess (its largest subarea's excess\n"
+    "                        over coverable / m plus cells held twice, at least 1); may\n"
+    "                        change when resuming\n"
     "  --threshold X         add a robot when the baseline reaches -X * coverable cells (0.05)\n"
     "  --stage-episodes N    also add a robot after N episodes in a stage (default 20000)\n"
     "  --min-robots N        first curriculum stage (default 3)\n"
@@ -95,7 +99,8 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Args args("dodge train", argv,
                   {"--out", "--episodes", "--seconds", "--seed", "--threads", "--batch", "--lr", "--beta", "--threshold",
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
-                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order", "--teacher"},
+                   "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order", "--teacher",
+                   "--teacher-weight"},
                   {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
   if (args.has("--help")) {
     out << kTrainHelp;
@@ -136,6 +141,15 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
       o.teacher = train::Teacher::kBalanced;
     } else {
       throw UsageError("dodge train: --teacher: expected none or balanced, found '" + *t + "'");
+    }
+  }
+  if (const auto w = args.value("--teacher-weight")) {
+    if (*w == "uniform") {
+      o.teacher_weight = train::TeacherWeight::kUniform;
+    } else if (*w == "excess") {
+      o.teacher_weight = train::TeacherWeight::kExcess;
+    } else {
+      throw UsageError("dodge train: --teacher-weight: expected uniform or excess, found '" + *w + "'");
     }
   }
   o.policy.use_apf = !args.has("--no-apf");

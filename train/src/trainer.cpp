@@ -314,7 +314,8 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
         r.coverable = sc.terrain.grid.freeCount();
         group_sum += r.reward;
         if (learn && o.teacher == Teacher::kBalanced) {
-          std::fill(coef.begin(), coef.end(), 1.0F);
+          const double weight = o.teacher_weight == TeacherWeight::kExcess ? std::max(1.0, -r.reward) : 1.0;
+          std::fill(coef.begin(), coef.end(), static_cast<float>(weight));
           runner.labelGradient(params, balancedLabels(runner, env, sc.terrain.starts), coef, worker_grad);
         }
       }

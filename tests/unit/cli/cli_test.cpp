@@ -183,6 +183,10 @@ TEST(Cli, UsageErrorsNameTheOption) {
   EXPECT_NE(planner.err.find("--planner: expected one of voronoi, darp, mfc, awstc, dodge, found 'magic'"), std::string::npos) << planner.err;
   const Result robots = dodge({"plan", "--terrain", "10x10:1", "--robots", "many"});
   EXPECT_NE(robots.err.find("--robots: expected an integer in [1, 10000], found 'many'"), std::string::npos) << robots.err;
+  const Result weight = dodge({"train", "--teacher", "balanced", "--teacher-weight", "heavy"});
+  EXPECT_EQ(weight.status, 2);
+  EXPECT_NE(weight.err.find("--teacher-weight: expected uniform or excess, found 'heavy'"), std::string::npos)
+      << weight.err;
   const Result command = dodge({"plam"});
   EXPECT_EQ(command.status, 2);
   EXPECT_NE(command.err.find("unknown command 'plam'"), std::string::npos);

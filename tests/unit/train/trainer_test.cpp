@@ -73,6 +73,29 @@ TEST(Trainer, ImitatingItsBalancedSubareasRaisesTheLargestSubareaReward) {
   expectAShortRunLearns(o, "balanced teacher");
 }
 
+// Weighing each episode's labels by its excess learns too, and is another run than uniform
+// weights: an untrained policy's 6x6 episodes end more than one cell over the ideal size.
+TEST(Trainer, WeighingEpisodesByTheirExcessLearnsAndChangesTheRun) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.teacher = Teacher::kBalanced;
+  o.teacher_weight = TeacherWeight::kExcess;
+  expectAShortRunLearns(o, "balanced teacher, episodes weighed by their excess");
+
+  std::vector<policy::LoadedPolicy> policies;
+  for (const TeacherWeight w : {TeacherWeight::kUniform, TeacherWeight::kExcess}) {
+    TrainOptions run = smallRun(dir.path() / (w == TeacherWeight::kUniform ? "uniform" : "excess"));
+    run.teacher = Teacher::kBalanced;
+    run.teacher_weight = w;
+    run.episodes = 16 * 2;
+    Trainer t(run);
+    std::atomic<bool> stop{false};
+    t.run(stop, {});
+    policies.push_back(policy::loadPolicy(run.out_dir / "policy.bin"));
+  }
+  EXPECT_FALSE(policies[0].params.dec_v.isApprox(policies[1].params.dec_v, 0.0F));
+}
+
 // Scored by hand: robots at both ends of a 1x6 corridor, one takes four cells and the other two.
 TEST(Trainer, TheLargestSubareaRewardIsTheExcessOverTheIdealSize) {
   const map::CellGrid grid(1, 6, std::vector<std::uint8_t>(6, 0));

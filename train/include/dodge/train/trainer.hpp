@@ -48,6 +48,16 @@ enum class Teacher {
   kBalanced,
 };
 
+// How much each episode's labels weigh under Teacher::kBalanced.
+enum class TeacherWeight {
+  // Every episode alike.
+  kUniform,
+  // An episode weighs its largest subarea's excess over coverable / m plus its cells held twice
+  // (minus its Reward::kLargest score), at least 1: most episodes end one cell over the ideal
+  // size, and the few with several cells over are where the ratio mean is lost.
+  kExcess,
+};
+
 // The kLargest score of an episode played to its end.
 double largestSubareaReward(const policy::CoverageEnv& env);
 
@@ -73,6 +83,8 @@ struct TrainOptions {
   // May change when a run resumes (recorded in the checkpoint). kBalanced plays and scores
   // episodes as Reward::kLargest does, whatever `reward` says.
   Teacher teacher = Teacher::kNone;
+  // May change when a run resumes (not recorded in the checkpoint).
+  TeacherWeight teacher_weight = TeacherWeight::kUniform;
   int min_robots = 3;
   int max_robots = 8;
   bool curriculum = true;     // false: always max_robots robots
