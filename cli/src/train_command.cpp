@@ -70,6 +70,9 @@ constexpr const char* kTrainHelp =
     "                        paper and policy format 1; default: those keep their own score)\n"
     "  --turn-order O        who acts next within a round: ids (default, the paper's order) or\n"
     "                        fewest-free (the robot with the fewest free candidates first)\n"
+    "  --no-lazy-with-free   a robot with a candidate nobody holds claims one (the lazy node\n"
+    "                        only for a robot with none; default: open to every robot, as the\n"
+    "                        paper); may change when resuming\n"
     "  --export FILE         also copy the final policy to FILE\n"
     "  --help                this text\n";
 
@@ -101,7 +104,8 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
                    "--min-robots", "--max-robots", "--stage-episodes", "--map-sizes", "--export", "--gamma",
                    "--lookahead", "--lookahead-side", "--group", "--clip", "--reward", "--turn-order", "--teacher",
                    "--teacher-weight"},
-                  {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held"});
+                  {"--help", "--no-curriculum", "--mix-sizes", "--all-robots-learn", "--no-apf", "--no-hg", "--guide-held",
+                   "--no-lazy-with-free"});
   if (args.has("--help")) {
     out << kTrainHelp;
     return 0;
@@ -158,6 +162,7 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.policy.lookahead = static_cast<int>(args.integer("--lookahead", 0, 64, o.policy.lookahead));
   o.policy.lookahead_side = static_cast<int>(args.integer("--lookahead-side", 0, 4096, 0));
   o.policy.guide_held = args.has("--guide-held");
+  o.policy.lazy_with_free = !args.has("--no-lazy-with-free");
   if (const auto t = args.value("--turn-order")) o.policy.turn_order = policy::parseTurnOrder(*t, "dodge train: --turn-order");
 
   train::Trainer trainer(o);

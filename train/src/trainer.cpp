@@ -94,8 +94,10 @@ Reward playedReward(const TrainOptions& o) { return o.teacher == Teacher::kBalan
 policy::EnvConfig episodeConfig(const TrainOptions& o) { return o.policy.envConfig(playedReward(o) == Reward::kHorizon); }
 
 // Teacher::kBalanced: the label set of each decision of the episode `runner` recorded on `env`.
+// Where the lazy node is closed to a robot with a free candidate (PolicyConfig::lazy_with_free) and
+// the balanced partition gives it none of them, E is every free candidate: the claim it must make.
 std::vector<std::vector<int>> balancedLabels(const policy::EpisodeRunner<float>& runner, const policy::CoverageEnv& env,
-                                             std::span<const map::CellId> starts) {
+                                             std::span<const map::CellId> starts, bool lazy_with_free) {
   plan::Partition partition = env.partition();
   plan::runPostPass(env.grid(), starts, partition, plan::PostPass{});
   std::vector<int> owner(static_cast<std::size_t>(env.cells()), -1);
@@ -110,6 +112,11 @@ std::vector<std::vector<int>> balancedLabels(const policy::EpisodeRunner<float>&
     for (int a = 0; a < obs.lazyAction(); ++a) {
       const auto c = static_cast<std::size_t>(obs.candidates[static_cast<std::size_t>(a)]);
       if (obs.candidate_free[static_cast<std::size_t>(a)] != 0 && owner[c] == robot) set.push_back(a);
+    }
+    if (set.empty() && !lazy_with_free) {
+      for (int a = 0; a < obs.lazyAction(); ++a) {
+        if (obs.candidate_free[static_cast<std::size_t>(a)] != 0) set.push_back(a);
+      }
     }
     if (set.empty()) set.push_back(obs.lazyAction());
   }
@@ -176,6 +183,7 @@ void Trainer::State::saveCheckpoint() const {
               {"gamma_bits", bits(c.gamma)}, {"lookahead", c.lookahead},
               {"lookahead_side", c.lookahead_side}, {"guide_held", c.guide_held ? 1 : 0},
               {"turn_order", static_cast<int>(c.turn_order)},
+              {"lazy_with_free", c.lazy_with_free ? 1 : 0},
               {"group", options.group},
               {"all_robots_learn", options.all_robots_learn ? 1 : 0},
               {"reward", options.reward == Reward::kLargest ? 1 : 0},
@@ -316,7 +324,7 @@ std::vector<EpisodeResult> Trainer::State::rollout(int team_size, bool learn, do
         if (learn && o.teacher == Teacher::kBalanced) {
           const double weight = o.teacher_weight == TeacherWeight::kExcess ? std::max(1.0, -r.reward) : 1.0;
           std::fill(coef.begin(), coef.end(), static_cast<float>(weight));
-          runner.labelGradient(params, balancedLabels(runner, env, sc.terrain.starts), coef, worker_grad);
+          runner.labelGradient(params, balancedLabels(runner, env, sc.terrain.starts, o.policy.lazy_with_free), coef, worker_grad);
         }
       }
       if (!learn || o.teacher != Teacher::kNone) continue;

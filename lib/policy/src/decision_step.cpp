@@ -62,7 +62,11 @@ int DecisionStep<T>::decide(const PolicyParams<T>& params, const CoverageEnv& en
   evaluate(params, env, robot, query, obs);
   const int lazy = obs.lazyAction();
   const int free_candidates = static_cast<int>(std::count(obs.candidate_free.begin(), obs.candidate_free.end(), 1));
-  const auto mode = rule.mode(env.robots(), lazy, free_candidates);
+  auto mode = rule.mode(env.robots(), lazy, free_candidates);
+  // Without lazy_with_free the lazy node is open only to a robot with no free candidate.
+  if (mode == ForcedExpansion::Mode::kNone && free_candidates > 0 && !net_.config().lazy_with_free) {
+    mode = ForcedExpansion::Mode::kFreeCandidates;
+  }
   if (mode == ForcedExpansion::Mode::kNone) return pickAction<T>(net_.probs(), {}, decoding, rng);
   allowed_.assign(static_cast<std::size_t>(obs.actions()), 0);
   for (int a = 0; a < lazy; ++a) {

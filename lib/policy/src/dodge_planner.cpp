@@ -19,6 +19,7 @@ DodgePlanner::DodgePlanner(DodgeOptions options)
   }
   if (options_.guide_held) policy_.config.guide_held = *options_.guide_held;
   if (options_.turn_order) policy_.config.turn_order = *options_.turn_order;
+  if (options_.lazy_with_free) policy_.config.lazy_with_free = *options_.lazy_with_free;
 }
 
 int DodgePlanner::blockSize(const plan::Problem& problem) const {
@@ -129,6 +130,10 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
        Kind::kText,
        "yes|no",
        {"heuristic guidance also on candidates another robot holds", "(default: the policy file's; format 1 files: yes)"}},
+      {"lazy-with-free",
+       Kind::kText,
+       "yes|no",
+       {"the lazy node open while a candidate nobody holds is (no: such a robot", "claims one; default: the policy file's; before format 5: yes)"}},
       {"turn-order",
        Kind::kText,
        "O",
@@ -164,6 +169,10 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
     if (const auto h = values.text("guide-held")) {
       if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");
       o.guide_held = *h == "yes";
+    }
+    if (const auto l = values.text("lazy-with-free")) {
+      if (*l != "yes" && *l != "no") throw UsageError("lazy-with-free: expected yes or no, found '" + *l + "'");
+      o.lazy_with_free = *l == "yes";
     }
     return std::make_unique<DodgePlanner>(std::move(o));
   };

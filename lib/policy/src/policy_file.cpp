@@ -136,7 +136,8 @@ TensorFile encodePolicy(const PolicyConfig& config, const PolicyParams<float>& p
                  {"lookahead_side", config.lookahead_side},
                  {"format", kPolicyFormat},
                  {"guide_held", config.guide_held ? 1 : 0},
-                 {"turn_order", static_cast<int>(config.turn_order)}};
+                 {"turn_order", static_cast<int>(config.turn_order)},
+                 {"lazy_with_free", config.lazy_with_free ? 1 : 0}};
   file.tensors = paramsToTensors(params, "");
   const Replay r = replay(config, params, nullptr);
   const int decisions = static_cast<int>(r.actions.size());
@@ -170,6 +171,7 @@ LoadedPolicy decodePolicy(const TensorFile& file, const std::string& source) {
   c.guide_held = format >= 2 ? intField(file, "guide_held", source, 0, 1) == 1 : true;
   c.lookahead_side = format >= 3 ? intField(file, "lookahead_side", source, 0, 4096) : 0;
   c.turn_order = format >= 4 ? static_cast<TurnOrder>(intField(file, "turn_order", source, 0, 1)) : TurnOrder::kIds;
+  c.lazy_with_free = format >= 5 ? intField(file, "lazy_with_free", source, 0, 1) == 1 : true;
   out.params.resize(c);
   tensorsToParams(file, "", source, out.params);
   std::size_t expected = 0;

@@ -147,6 +147,27 @@ TEST(DodgePlanner, ReportsTheEpisodeUpToTheTrainingHorizon) {
   std::filesystem::remove(path);
 }
 
+// Without the lazy node beside a free candidate no robot is lazy while it has one, and the
+// untrained weights' lazy choices with one (there are some) turn into claims.
+TEST(DodgePlanner, ClosingTheLazyNodeBesideAFreeCandidateLeavesOnlyEnclosedRobotsLazy) {
+  const auto path = untrainedPolicy();
+  DodgeOptions o{path, false};
+  o.block = 1;
+  const DodgePlanner open(o);
+  o.lazy_with_free = false;
+  const DodgePlanner closed(o);
+  EXPECT_FALSE(closed.policy().config.lazy_with_free);
+  int lazy_free_open = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const map::Terrain t = map::generateTerrain({10, 10, seed, 4});
+    lazy_free_open += open.planDetail({&t.grid, t.starts, seed}).horizon.lazy_free;
+    const DodgePlanner::HorizonReport h = closed.planDetail({&t.grid, t.starts, seed}).horizon;
+    EXPECT_EQ(h.lazy_free, 0) << "seed " << seed;
+  }
+  EXPECT_GT(lazy_free_open, 0);
+  std::filesystem::remove(path);
+}
+
 // gamma and f given at deployment replace the policy file's, and f reaches the episode: with f = 0
 // no candidate has potential nodes, so each keeps its own score and the plans differ.
 TEST(DodgePlanner, DeploymentSettingsReplaceThePolicyFiles) {

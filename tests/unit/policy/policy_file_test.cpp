@@ -54,7 +54,8 @@ TEST(PolicyFile, RoundTripKeepsConfigParametersAndBehaviour) {
 
 // A format 1 file (no format field) guided every candidate; format 2 says which rule it has;
 // format 3 whether f follows the grid's size (before it, f was fixed); format 4 the turn order
-// (before it, ids).
+// (before it, ids); format 5 whether the lazy node is open beside a free candidate (before it,
+// yes).
 TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   PolicyConfig c = smallConfig();
   c.guide_held = true;
@@ -65,9 +66,10 @@ TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   f.fields.erase("guide_held");
   f.fields.erase("lookahead_side");
   f.fields.erase("turn_order");
+  f.fields.erase("lazy_with_free");
   EXPECT_TRUE(decodePolicy(f, "p.policy").config.guide_held);
-  f.fields["format"] = 5;
-  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 4, found 5");
+  f.fields["format"] = 6;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'format': expected 1 to 5, found 6");
   f.fields["format"] = 2;
   EXPECT_EQ(decodeError(f), "p.policy: field 'guide_held': expected it in the policy header, found nothing");
   f.fields["guide_held"] = 1;
@@ -80,6 +82,22 @@ TEST(PolicyFile, FormatOneGuidesHeldCandidatesAndFormatTwoSaysWhether) {
   EXPECT_EQ(decodeError(f), "p.policy: field 'turn_order': expected it in the policy header, found nothing");
   f.fields["turn_order"] = 2;
   EXPECT_EQ(decodeError(f), "p.policy: field 'turn_order': expected 0 to 1, found 2");
+  f.fields["turn_order"] = 0;
+  EXPECT_TRUE(decodePolicy(f, "p.policy").config.lazy_with_free);
+  f.fields["format"] = 5;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'lazy_with_free': expected it in the policy header, found nothing");
+  f.fields["lazy_with_free"] = 3;
+  EXPECT_EQ(decodeError(f), "p.policy: field 'lazy_with_free': expected 0 to 1, found 3");
+}
+
+// Without the lazy node beside a free candidate the file says so, and its test vectors are
+// recorded and replayed under that rule.
+TEST(PolicyFile, KeepsWhetherTheLazyNodeIsOpenBesideAFreeCandidate) {
+  PolicyConfig c = smallConfig();
+  c.lazy_with_free = false;
+  const TensorFile f = encodePolicy(c, randomParams(c));
+  EXPECT_EQ(f.fields.at("lazy_with_free"), 0);
+  EXPECT_FALSE(decodePolicy(f, "p.policy").config.lazy_with_free);
 }
 
 // The turn order is kept, and the test vectors are recorded and replayed under it.

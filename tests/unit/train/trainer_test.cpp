@@ -96,6 +96,16 @@ TEST(Trainer, WeighingEpisodesByTheirExcessLearnsAndChangesTheRun) {
   EXPECT_FALSE(policies[0].params.dec_v.isApprox(policies[1].params.dec_v, 0.0F));
 }
 
+// With the lazy node closed beside a free candidate, imitation labels such a decision with its
+// free candidates where the balanced partition gives it none, and learns as well.
+TEST(Trainer, ImitationLearnsWithTheLazyNodeClosedBesideAFreeCandidate) {
+  TempDir dir;
+  TrainOptions o = smallRun(dir.path());
+  o.teacher = Teacher::kBalanced;
+  o.policy.lazy_with_free = false;
+  expectAShortRunLearns(o, "balanced teacher, lazy only when enclosed");
+}
+
 // Scored by hand: robots at both ends of a 1x6 corridor, one takes four cells and the other two.
 TEST(Trainer, TheLargestSubareaRewardIsTheExcessOverTheIdealSize) {
   const map::CellGrid grid(1, 6, std::vector<std::uint8_t>(6, 0));

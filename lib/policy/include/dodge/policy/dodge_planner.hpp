@@ -35,6 +35,7 @@ struct DodgeOptions {
   std::optional<int> lookahead_side = std::nullopt;  // f from the grid's size (EnvConfig)
   std::optional<TurnOrder> turn_order = std::nullopt;
   std::optional<bool> guide_held = std::nullopt;
+  std::optional<bool> lazy_with_free = std::nullopt;
   // Block size of the coarse grid the policy plans on (plan/blocks.hpp): 0 picks it from the map
   // (autoBlockSize), 1 is the cell-level planner.
   int block = 0;

@@ -17,8 +17,9 @@ namespace dodge::policy {
 // Format 1: no format field; heuristic guidance on every candidate (PolicyConfig::guide_held).
 // Format 2 adds the fields `format` and `guide_held`; format 3 `lookahead_side` (f from the
 // grid's size, EnvConfig::lookahead_side; 0 in earlier formats); format 4 `turn_order`
-// (EnvConfig::turn_order: 0 ids, 1 fewest free candidates first; ids in earlier formats).
-inline constexpr int kPolicyFormat = 4;
+// (EnvConfig::turn_order: 0 ids, 1 fewest free candidates first; ids in earlier formats); format
+// 5 `lazy_with_free` (PolicyConfig::lazy_with_free; 1 in earlier formats).
+inline constexpr int kPolicyFormat = 5;
 
 struct LoadedPolicy {
   PolicyConfig config;

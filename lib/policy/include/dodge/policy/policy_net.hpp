@@ -46,6 +46,11 @@ struct PolicyConfig {
   // from 1.07-1.25 to 1.07-1.18 (README, "The learned policy on its own").
   bool guide_held = false;
   TurnOrder turn_order = TurnOrder::kIds;  // who acts next within a round (EnvConfig, format 4)
+  // The lazy node may be chosen while a candidate nobody holds is open (the paper; files before
+  // format 5). Off, a robot with such a candidate claims one (DecisionStep::decide): with the
+  // episode 284800 weights, 61 of 300 validation plans at 20x20 got smaller and none larger
+  // (README, "Lazy only when enclosed").
+  bool lazy_with_free = true;
   // Compute the last encoder block only for the rows the decoder reads (same decisions, less
   // work); off computes it for every node, for benchmarks and the equivalence test.
   bool rows_only_last_block = true;
