@@ -133,7 +133,7 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
       {"lazy-with-free",
        Kind::kText,
        "yes|no",
-       {"the lazy node open while a candidate nobody holds is (no: such a robot", "claims one; default: the policy file's; before format 5: yes)"}},
+       {"whether a robot with a candidate nobody holds may choose the lazy node", "(no: it claims one; default: the policy file's; before format 5: yes)"}},
       {"turn-order",
        Kind::kText,
        "O",
