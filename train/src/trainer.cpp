@@ -178,7 +178,7 @@ void Trainer::State::saveCheckpoint() const {
               {"baseline_bits", bits(baselines[static_cast<std::size_t>(robots)])},
               {"baseline_valid", baseline_valid[static_cast<std::size_t>(robots)]},
               {"elapsed_bits", bits(elapsed())}, {"stage_start", stage_start},
-              // Like the learning rate, gamma, f, the guidance rule and the turn order may change when a run
+              // Like the learning rate, gamma, f, the guidance and lazy rules and the turn order may change when a run
               // resumes; recorded so that a checkpoint says what it was last trained with.
               {"gamma_bits", bits(c.gamma)}, {"lookahead", c.lookahead},
               {"lookahead_side", c.lookahead_side}, {"guide_held", c.guide_held ? 1 : 0},
