@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 #include "dodge/core/args.hpp"
 #include "commands.hpp"
@@ -76,6 +77,17 @@ constexpr const char* kTrainHelp =
     "  --export FILE         also copy the final policy to FILE\n"
     "  --help                this text\n";
 
+// The value of a two-way option, `fallback` when it is not given.
+template <typename E>
+E choice(const Args& args, const std::string& option, std::pair<const char*, E> a, std::pair<const char*, E> b,
+         E fallback) {
+  const auto v = args.value(option);
+  if (!v) return fallback;
+  if (*v == a.first) return a.second;
+  if (*v == b.first) return b.second;
+  throw UsageError("dodge train: " + option + ": expected " + a.first + " or " + b.first + ", found '" + *v + "'");
+}
+
 std::vector<int> sizes(const std::string& text) {
   std::vector<int> out;
   std::stringstream ss(text);
@@ -129,33 +141,10 @@ int trainCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   o.clip_norm = args.number("--clip", 0, 1e9, o.clip_norm);
   o.all_robots_learn = args.has("--all-robots-learn");
   if (const auto s = args.value("--map-sizes")) o.map_sizes = sizes(*s);
-  if (const auto r = args.value("--reward")) {
-    if (*r == "horizon") {
-      o.reward = train::Reward::kHorizon;
-    } else if (*r == "largest") {
-      o.reward = train::Reward::kLargest;
-    } else {
-      throw UsageError("dodge train: --reward: expected horizon or largest, found '" + *r + "'");
-    }
-  }
-  if (const auto t = args.value("--teacher")) {
-    if (*t == "none") {
-      o.teacher = train::Teacher::kNone;
-    } else if (*t == "balanced") {
-      o.teacher = train::Teacher::kBalanced;
-    } else {
-      throw UsageError("dodge train: --teacher: expected none or balanced, found '" + *t + "'");
-    }
-  }
-  if (const auto w = args.value("--teacher-weight")) {
-    if (*w == "uniform") {
-      o.teacher_weight = train::TeacherWeight::kUniform;
-    } else if (*w == "excess") {
-      o.teacher_weight = train::TeacherWeight::kExcess;
-    } else {
-      throw UsageError("dodge train: --teacher-weight: expected uniform or excess, found '" + *w + "'");
-    }
-  }
+  o.reward = choice(args, "--reward", {"horizon", train::Reward::kHorizon}, {"largest", train::Reward::kLargest}, o.reward);
+  o.teacher = choice(args, "--teacher", {"none", train::Teacher::kNone}, {"balanced", train::Teacher::kBalanced}, o.teacher);
+  o.teacher_weight = choice(args, "--teacher-weight", {"uniform", train::TeacherWeight::kUniform},
+                            {"excess", train::TeacherWeight::kExcess}, o.teacher_weight);
   o.policy.use_apf = !args.has("--no-apf");
   o.policy.use_hg = !args.has("--no-hg");
   o.policy.gamma = args.number("--gamma", 0, 1, o.policy.gamma);
