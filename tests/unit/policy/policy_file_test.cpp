@@ -200,15 +200,18 @@ TEST(PolicyFile, TheFormatOnePolicyLoadsAndDecidesAsRecorded) {
   EXPECT_EQ(chosen.value(), 0x57C7AE0A295CC0C6ULL);
 }
 
-// The shipped policy is format 4: guidance only on candidates nobody holds, the paper's gamma, f
-// a quarter of the map's longer side, the most hemmed-in robot first; it covers a small terrain
-// without a cell held twice, as chosen.
-TEST(PolicyFile, TheShippedPolicyIsFormatFourAndPlansWithoutOverlap) {
-  const LoadedPolicy p = loadPolicy(std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy");
+// The shipped policy is format 5: guidance only on candidates nobody holds, the paper's gamma, f
+// a quarter of the map's longer side, the most hemmed-in robot first, the lazy node only for a
+// robot with no free candidate; it covers a small terrain without a cell held twice, as chosen.
+TEST(PolicyFile, TheShippedPolicyIsFormatFiveAndPlansWithoutOverlap) {
+  const auto path = std::filesystem::path(DODGE_TEST_DATA_DIR) / ".." / ".." / "configs" / "policy" / "dodge.policy";
+  EXPECT_EQ(readTensorFile(path).fields.at("format"), 5);
+  const LoadedPolicy p = loadPolicy(path);
   EXPECT_FALSE(p.config.guide_held);
   EXPECT_DOUBLE_EQ(p.config.gamma, 0.2);
   EXPECT_EQ(p.config.lookahead_side, 4);
   EXPECT_EQ(p.config.turn_order, TurnOrder::kFewestFreeFirst);
+  EXPECT_FALSE(p.config.lazy_with_free);
   const map::Terrain t = map::generateTerrain({12, 12, 4, 4});
   CoverageEnv env(t.grid, t.starts, {0, 1, 2, 3}, p.config.envConfig(false));
   EpisodeRunner<float> runner(p.config);
