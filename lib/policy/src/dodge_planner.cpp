@@ -99,6 +99,18 @@ int parseBlockSize(const std::string& text, const std::string& field) {
   return static_cast<int>(*v);
 }
 
+namespace {
+
+// A yes|no option: nullopt when it is not given.
+std::optional<bool> yesNo(const plan::OptionValues& values, const std::string& name) {
+  const auto v = values.text(name);
+  if (!v) return std::nullopt;
+  if (*v != "yes" && *v != "no") throw UsageError(name + ": expected yes or no, found '" + *v + "'");
+  return *v == "yes";
+}
+
+}  // namespace
+
 void registerDodgePlanner(plan::PlannerRegistry& registry) {
   using Kind = plan::OptionSpec::Kind;
   plan::PlannerInfo info;
@@ -166,14 +178,8 @@ void registerDodgePlanner(plan::PlannerRegistry& registry) {
     if (const auto s = values.integer("lookahead-side")) o.lookahead_side = static_cast<int>(*s);
     if (const auto t = values.text("turn-order")) o.turn_order = parseTurnOrder(*t, "turn-order");
     if (const auto b = values.text("block")) o.block = parseBlockSize(*b, "block");
-    if (const auto h = values.text("guide-held")) {
-      if (*h != "yes" && *h != "no") throw UsageError("guide-held: expected yes or no, found '" + *h + "'");
-      o.guide_held = *h == "yes";
-    }
-    if (const auto l = values.text("lazy-with-free")) {
-      if (*l != "yes" && *l != "no") throw UsageError("lazy-with-free: expected yes or no, found '" + *l + "'");
-      o.lazy_with_free = *l == "yes";
-    }
+    o.guide_held = yesNo(values, "guide-held");
+    o.lazy_with_free = yesNo(values, "lazy-with-free");
     return std::make_unique<DodgePlanner>(std::move(o));
   };
   registry.add(std::move(info));
